@@ -1,0 +1,28 @@
+# ahc: the two commands a newcomer needs are `make demo` and `make test` (see README.md).
+# Both run the set-up first; it installs into .deps/ and is a no-op when already done.
+
+CARGO ?= cargo
+OUT ?= runs/demo
+
+.PHONY: setup build demo test bench clean-deps
+
+setup:
+	@scripts/setup.sh
+
+build: setup
+	$(CARGO) build --release -p ahc
+
+## The main job on the built-in defaults (for now: a short rollout on the plane and the terrain grid, with a report).
+demo: build
+	target/release/ahc rollout --out $(OUT)
+
+## The test suite (real simulator, no mocks).
+test: setup
+	$(CARGO) test --workspace --release
+
+## Benchmarks: the batched simulator against the bare mj_step floor.
+bench: build
+	target/release/ahc bench sim
+
+clean-deps:
+	rm -rf .deps

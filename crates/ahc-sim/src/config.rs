@@ -1,0 +1,241 @@
+//! Simulator configuration: rates, solver, collisions, PD gains, default pose, divergence limits.
+//!
+//! Parsed with serde (`deny_unknown_fields`) and checked by [`SimConfig::validate`], whose errors
+//! name the field and the value. Defaults are the paper's training set-up (dt 0.005 s x 4 = 50 Hz);
+//! [`SimConfig::pd_500hz`] is the paper's deployment rate (dt 0.002 s x 10, PD at 500 Hz).
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+use crate::robot::{self, GainGroup, NUM_JOINTS};
+
+/// Which geoms collide (mjlab's three set-ups). Recovery needs [`Collisions::Full`]: a fallen body
+/// touches the ground with torso, arms and knees.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Collisions {
+    /// Every collision geom against the ground and each other (self-collision on).
+    Full,
+    /// Every collision geom against the ground, no self-collision.
+    FullWithoutSelf,
+    /// Only the 14 sole capsules against the ground.
+    FeetOnly,
+}
+
+/// Kp [N m/rad] and Kd [N m s/rad] of one gain group.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Gains {
+    /// Stiffness [N m/rad].
+    pub kp: f64,
+    /// Damping [N m s/rad].
+    pub kd: f64,
+}
+
+/// The paper's table "PD gains".
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PdGains {
+    pub hip: Gains,
+    pub knee: Gains,
+    pub ankle: Gains,
+    pub shoulder: Gains,
+    pub elbow: Gains,
+}
+
+impl Default for PdGains {
+    fn default() -> Self {
+        Self {
+            hip: Gains { kp: 150.0, kd: 4.0 },
+            knee: Gains { kp: 200.0, kd: 6.0 },
+            ankle: Gains { kp: 40.0, kd: 2.0 },
+            shoulder: Gains { kp: 40.0, kd: 4.0 },
+            elbow: Gains { kp: 100.0, kd: 4.0 },
+        }
+    }
+}
+
+impl PdGains {
+    pub fn of(&self, group: GainGroup) -> Gains {
+        match group {
+            GainGroup::Hip => self.hip,
+            GainGroup::Knee => self.knee,
+            GainGroup::Ankle => self.ankle,
+            GainGroup::Shoulder => self.shoulder,
+            GainGroup::Elbow => self.elbow,
+        }
+    }
+
+    /// (Kp, Kd) per joint in paper order.
+    pub fn per_joint(&self) -> ([f64; NUM_JOINTS], [f64; NUM_JOINTS]) {
+        let kp = std::array::from_fn(|i| self.of(robot::JOINTS[i].group).kp);
+        let kd = std::array::from_fn(|i| self.of(robot::JOINTS[i].group).kd);
+        (kp, kd)
+    }
+}
+
+/// Limits past which an environment counts as diverged and is reset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DivergenceLimits {
+    /// Largest plausible joint speed [rad/s] (motors peak at 37).
+    pub max_joint_speed: f64,
+    /// Largest plausible base linear speed [m/s].
+    pub max_base_speed: f64,
+    /// Largest plausible distance of the base from the world origin [m].
+    pub max_base_distance: f64,
+}
+
+impl Default for DivergenceLimits {
+    fn default() -> Self {
+        Self { max_joint_speed: 200.0, max_base_speed: 50.0, max_base_distance: 1.0e4 }
+    }
+}
+
+/// Everything the simulator needs to build and step the G1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// Path of mjlab's `g1.xml`; empty = the copy that `make setup` installs under `.deps/`
+    /// (or `$AHC_G1_XML` when set).
+    pub model_path: PathBuf,
+    /// Physics time step [s].
+    pub dt: f64,
+    /// Physics steps per policy step (policy rate = 1 / (dt * decimation)).
+    pub decimation: usize,
+    /// Constraint solver iterations.
+    pub solver_iterations: i32,
+    /// Line-search iterations of the solver.
+    pub ls_iterations: i32,
+    /// Which geoms collide.
+    pub collisions: Collisions,
+    /// Sliding friction of the sole capsules (they take priority over the ground's).
+    pub foot_friction: f64,
+    /// Action scale alpha in `q_target = q_default + alpha * a` [rad per unit action]. The paper
+    /// gives no value; 0.25 is legged_gym's and HoST's.
+    pub action_scale: f64,
+    /// PD gains per joint group.
+    pub gains: PdGains,
+    /// Default joint angles [rad] by joint name; joints not named are 0. Defaults: mjlab's G1
+    /// "home" pose.
+    pub default_pose: BTreeMap<String, f64>,
+    /// Base height [m] above the ground for the standing reset in the default pose.
+    pub standing_height: f64,
+    /// Set the joints' armature to the motors' reflected inertia (stabilizes stiff PD).
+    pub armature: bool,
+    /// Weld the pelvis to the world where it is built (legged_gym's `fix_base_link`): for tests
+    /// and gain tuning. Static bodies are then not fused (the pelvis would fuse into the world).
+    pub fixed_base: bool,
+    /// Divergence limits.
+    pub divergence: DivergenceLimits,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        let pose = [
+            ("left_hip_pitch_joint", -0.1),
+            ("right_hip_pitch_joint", -0.1),
+            ("left_knee_joint", 0.3),
+            ("right_knee_joint", 0.3),
+            ("left_ankle_pitch_joint", -0.2),
+            ("right_ankle_pitch_joint", -0.2),
+            ("left_shoulder_pitch_joint", 0.2),
+            ("right_shoulder_pitch_joint", 0.2),
+            ("left_shoulder_roll_joint", 0.2),
+            ("right_shoulder_roll_joint", -0.2),
+            ("left_elbow_joint", 1.28),
+            ("right_elbow_joint", 1.28),
+        ];
+        Self {
+            model_path: PathBuf::new(),
+            dt: 0.005,
+            decimation: 4,
+            solver_iterations: 10,
+            ls_iterations: 20,
+            collisions: Collisions::Full,
+            foot_friction: 0.6,
+            action_scale: 0.25,
+            gains: PdGains::default(),
+            default_pose: pose.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
+            standing_height: 0.79,
+            armature: true,
+            fixed_base: false,
+            divergence: DivergenceLimits::default(),
+        }
+    }
+}
+
+impl SimConfig {
+    /// The paper's deployment rates: dt 0.002 s, decimation 10 (PD at 500 Hz, policy at 50 Hz).
+    pub fn pd_500hz() -> Self {
+        Self { dt: 0.002, decimation: 10, ..Self::default() }
+    }
+
+    /// Policy step [s].
+    pub fn policy_dt(&self) -> f64 {
+        self.dt * self.decimation as f64
+    }
+
+    /// Default joint angles [rad] in paper order.
+    pub fn default_q(&self) -> [f64; NUM_JOINTS] {
+        std::array::from_fn(|i| self.default_pose.get(robot::JOINTS[i].name).copied().unwrap_or(0.0))
+    }
+
+    /// Checks every field; the error names the field and the bad value.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |field: &str, value: String, why: &str| {
+            Err(SimError::Config { field: field.to_string(), value, reason: why.to_string() })
+        };
+        if !(self.dt > 0.0 && self.dt <= 0.02) {
+            return bad("dt", self.dt.to_string(), "must be in (0, 0.02] s");
+        }
+        if self.decimation == 0 || self.decimation > 100 {
+            return bad("decimation", self.decimation.to_string(), "must be in 1..=100");
+        }
+        if self.solver_iterations < 1 {
+            return bad("solver_iterations", self.solver_iterations.to_string(), "must be >= 1");
+        }
+        if self.ls_iterations < 1 {
+            return bad("ls_iterations", self.ls_iterations.to_string(), "must be >= 1");
+        }
+        if !(self.foot_friction > 0.0 && self.foot_friction.is_finite()) {
+            return bad("foot_friction", self.foot_friction.to_string(), "must be > 0");
+        }
+        if !(self.action_scale > 0.0 && self.action_scale.is_finite()) {
+            return bad("action_scale", self.action_scale.to_string(), "must be > 0");
+        }
+        for (name, g) in [
+            ("hip", self.gains.hip),
+            ("knee", self.gains.knee),
+            ("ankle", self.gains.ankle),
+            ("shoulder", self.gains.shoulder),
+            ("elbow", self.gains.elbow),
+        ] {
+            if !(g.kp >= 0.0 && g.kd >= 0.0 && g.kp.is_finite() && g.kd.is_finite()) {
+                return bad(&format!("gains.{name}"), format!("{g:?}"), "kp and kd must be finite and >= 0");
+            }
+        }
+        for (name, angle) in &self.default_pose {
+            if robot::joint_index(name).is_none() {
+                return bad(
+                    "default_pose",
+                    name.clone(),
+                    "is not one of the 20 joints (see `ahc env --help` or robot.rs for the names)",
+                );
+            }
+            if !angle.is_finite() {
+                return bad(&format!("default_pose.{name}"), angle.to_string(), "must be finite");
+            }
+        }
+        if !(self.standing_height > 0.3 && self.standing_height < 2.0) {
+            return bad("standing_height", self.standing_height.to_string(), "must be in (0.3, 2.0) m");
+        }
+        let d = &self.divergence;
+        if !(d.max_joint_speed > 0.0 && d.max_base_speed > 0.0 && d.max_base_distance > 0.0) {
+            return bad("divergence", format!("{d:?}"), "limits must be > 0");
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,38 @@
+//! ahc-sim: the only crate of ahc that touches MuJoCo.
+//!
+//! - [`robot`]: the paper's 20-DoF G1 (joint order, motor order, limits, gain groups).
+//! - [`config`]: rates, solver, collisions, PD gains, default pose ([`SimConfig`]).
+//! - [`model`]: builds the 20-DoF model from mjlab's `g1.xml` via MjSpec, on a plane or a height
+//!   field ([`build_g1`]); [`layout`] resolves the indices once.
+//! - [`pd`]: the PD law and the action decoding shared with deployment.
+//! - [`robot_sim`]: one robot in its own `MjData`: PD at the physics rate, state read-out,
+//!   divergence reset. [`batch`]: N of them over a thread pool ([`BatchSim`]).
+//! - [`state`]: what is read out ([`RobotState`]) and where a reset puts the robot.
+//! - [`divergence`]: what counts as a diverged simulation.
+//! - [`rng`]: named, seeded random streams.
+
+pub mod batch;
+pub mod config;
+pub mod divergence;
+pub mod error;
+pub mod layout;
+pub mod math;
+pub mod model;
+pub mod paths;
+pub mod pd;
+pub mod rng;
+pub mod robot;
+pub mod robot_sim;
+pub mod state;
+
+pub use batch::BatchSim;
+pub use config::{Collisions, SimConfig};
+pub use divergence::{DivergenceEvent, DivergenceReason};
+pub use error::SimError;
+pub use model::{G1Model, Ground, build_g1};
+pub use robot::{JOINTS, NUM_JOINTS};
+pub use robot_sim::RobotSim;
+pub use state::{ResetState, RobotState};
+
+/// Re-export of the MuJoCo bindings for code that needs what this crate does not wrap.
+pub use mujoco_rs;

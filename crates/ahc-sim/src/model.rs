@@ -1,0 +1,227 @@
+//! Builds the paper's 20-DoF G1 from mjlab's 29-DoF `g1.xml` through MuJoCo's MjSpec editing API.
+//!
+//! Steps (each named in errors): load the XML; delete the `<exclude>` pairs that name locked
+//! bodies; delete the waist and wrist joints; discard visual geoms and meshes; fuse the now static
+//! bodies into their parents; set mjlab's collision set-up (sole capsules condim 3, priority 1,
+//! the configured friction; other collision geoms condim 1); add the ground (a plane or a height
+//! field); add one `<motor>` per joint with its control range at the motor's effort limit
+//! (torques come from the PD law in Rust, see `pd.rs`); set armature, time step and solver.
+
+use std::sync::Arc;
+
+use ahc_terrain::HeightField;
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::mj_editing::{MjtLimited, MjsGeom, SpecItem};
+
+use crate::config::{Collisions, SimConfig};
+use crate::error::SimError;
+use crate::layout::Layout;
+use crate::paths;
+use crate::robot::{self, JOINTS, LOCKED_BODIES, LOCKED_JOINTS};
+
+/// What the robot stands on.
+#[derive(Clone, Copy, Debug)]
+pub enum Ground<'a> {
+    /// An infinite plane at z = 0.
+    Plane,
+    /// A height field (the training grid or the evaluation patches).
+    Terrain(&'a HeightField),
+}
+
+/// Name of the G1's free joint in mjlab's file.
+pub const FREE_JOINT: &str = "floating_base_joint";
+/// Name of the ground geom.
+pub const GROUND_GEOM: &str = "ground";
+/// Name of the height-field asset.
+pub const TERRAIN_HFIELD: &str = "terrain";
+/// Thickness of the height field's base below its lowest point [m].
+const HFIELD_BASE: f64 = 1.0;
+
+/// The compiled model and the indices resolved from it.
+#[derive(Clone)]
+pub struct G1Model {
+    pub model: Arc<MjModel>,
+    pub layout: Arc<Layout>,
+}
+
+fn build_err(step: &'static str) -> impl Fn(MjEditError) -> SimError {
+    move |e| SimError::Build { step, reason: e.to_string() }
+}
+
+/// Builds and compiles the 20-DoF G1 on `ground` with the rates and gains of `cfg`.
+pub fn build_g1(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError> {
+    cfg.validate()?;
+    let path = if cfg.model_path.as_os_str().is_empty() { paths::default_g1_xml() } else { cfg.model_path.clone() };
+    if !path.is_file() {
+        return Err(SimError::ModelNotFound { path });
+    }
+    let mut spec =
+        MjSpec::from_xml(&path).map_err(|e| SimError::ModelInvalid { path: path.clone(), reason: e.to_string() })?;
+    for name in JOINTS.iter().map(|j| j.name).chain(LOCKED_JOINTS).chain(LOCKED_BODIES.iter().copied()) {
+        let found = spec.joint(name).is_some() || spec.body(name).is_some();
+        if !found {
+            return Err(SimError::ModelInvalid { path, reason: format!("it has no joint or body '{name}'") });
+        }
+    }
+
+    delete_locked(&mut spec)?;
+    spec.discard_visual().map_err(build_err("discard visual geoms"))?;
+    if cfg.fixed_base {
+        let base = spec.joint_mut(FREE_JOINT).ok_or(SimError::Build {
+            step: "fix the base",
+            reason: format!("no joint '{FREE_JOINT}'"),
+        })?;
+        // SAFETY: the free joint is deleted once and its handle not used afterwards.
+        unsafe { base.delete() }.map_err(build_err("fix the base"))?;
+        // The pelvis is 0.793 m above the world origin in mjlab's file; lift it to the
+        // standing height so a grounded foot does not collide with the plane.
+        if let Some(pelvis) = spec.body_mut(robot::names::PELVIS) {
+            pelvis.pos_mut()[2] = cfg.standing_height + 0.2;
+        }
+    } else {
+        spec.fuse_static().map_err(build_err("fuse static bodies"))?;
+    }
+    set_collisions(&mut spec, cfg);
+    add_ground(&mut spec, ground);
+    add_motors(&mut spec, cfg)?;
+    set_options(&mut spec, cfg);
+
+    let model = spec.compile().map_err(build_err("compile"))?;
+    let layout = Layout::resolve(&model)?;
+    Ok(G1Model { model: Arc::new(model), layout: Arc::new(layout) })
+}
+
+/// Deletes the `<exclude>` pairs that name locked bodies, then the locked joints.
+fn delete_locked(spec: &mut MjSpec) -> Result<(), SimError> {
+    loop {
+        let mut deleted = false;
+        for exclude in spec.exclude_iter_mut() {
+            let names_locked =
+                LOCKED_BODIES.contains(&exclude.bodyname1()) || LOCKED_BODIES.contains(&exclude.bodyname2());
+            if names_locked {
+                // SAFETY: the element is deleted once, and the iterator is dropped right after
+                // (we break out and restart the scan).
+                unsafe { exclude.delete() }.map_err(build_err("delete exclude pairs"))?;
+                deleted = true;
+                break;
+            }
+        }
+        if !deleted {
+            break;
+        }
+    }
+    for name in LOCKED_JOINTS {
+        let joint = spec.joint_mut(name).ok_or(SimError::Build {
+            step: "delete locked joints",
+            reason: format!("no joint '{name}'"),
+        })?;
+        // SAFETY: each locked joint is deleted once and its handle is not used afterwards.
+        unsafe { joint.delete() }.map_err(build_err("delete locked joints"))?;
+    }
+    Ok(())
+}
+
+fn is_foot_geom(name: &str) -> bool {
+    robot::names::FOOT_GEOM_PREFIXES.iter().any(|p| name.starts_with(p) && name.ends_with("_collision"))
+}
+
+/// mjlab's collision set-ups: soles condim 3 with priority over the ground and the configured
+/// friction; everything else condim 1 (or no collision at all for `FeetOnly`).
+fn set_collisions(spec: &mut MjSpec, cfg: &SimConfig) {
+    for geom in spec.geom_iter_mut() {
+        let name = geom.name().to_string();
+        if is_foot_geom(&name) {
+            geom.set_condim(3);
+            geom.set_priority(1);
+            geom.friction_mut()[0] = cfg.foot_friction;
+            geom.set_contype(if cfg.collisions == Collisions::Full { 1 } else { 0 });
+            geom.set_conaffinity(1);
+        } else if name.ends_with("_collision") {
+            geom.set_condim(1);
+            match cfg.collisions {
+                Collisions::Full => {
+                    geom.set_contype(1);
+                    geom.set_conaffinity(1);
+                }
+                Collisions::FullWithoutSelf => {
+                    geom.set_contype(0);
+                    geom.set_conaffinity(1);
+                }
+                Collisions::FeetOnly => {
+                    geom.set_contype(0);
+                    geom.set_conaffinity(0);
+                }
+            }
+        }
+    }
+}
+
+fn ground_geom_common(geom: &mut MjsGeom) {
+    geom.set_contype(1);
+    geom.set_conaffinity(1);
+    geom.set_condim(3);
+    geom.friction_mut()[0] = 1.0;
+}
+
+fn add_ground(spec: &mut MjSpec, ground: Ground<'_>) {
+    match ground {
+        Ground::Plane => {
+            let geom = spec.world_body_mut().add_geom();
+            geom.set_name(GROUND_GEOM).expect("unique ground name");
+            geom.set_type(MjtGeomBase::mjGEOM_PLANE);
+            *geom.size_mut() = [0.0, 0.0, 0.05];
+            ground_geom_common(geom);
+        }
+        Ground::Terrain(field) => {
+            // MuJoCo normalizes elevation data to [0, 1] and scales it by size[2]; we hand it
+            // normalized data and place the geom at the field's lowest point.
+            let (lo, hi) = field.min_max();
+            let range = f64::from(hi - lo).max(1e-3);
+            let data: Vec<f32> = field.heights.iter().map(|h| ((f64::from(*h - lo)) / range) as f32).collect();
+            let half_x = 0.5 * f64::from(field.cell) * (field.nx - 1) as f64;
+            let half_y = 0.5 * f64::from(field.cell) * (field.ny - 1) as f64;
+            let hfield = spec.add_hfield();
+            hfield.set_name(TERRAIN_HFIELD).expect("unique hfield name");
+            hfield.set_nrow(field.ny as i32);
+            hfield.set_ncol(field.nx as i32);
+            *hfield.size_mut() = [half_x, half_y, range, HFIELD_BASE];
+            hfield.set_userdata(&data);
+            let geom = spec.world_body_mut().add_geom();
+            geom.set_name(GROUND_GEOM).expect("unique ground name");
+            geom.set_type(MjtGeomBase::mjGEOM_HFIELD);
+            geom.set_hfieldname(TERRAIN_HFIELD);
+            *geom.pos_mut() =
+                [f64::from(field.origin[0]) + half_x, f64::from(field.origin[1]) + half_y, f64::from(lo)];
+            ground_geom_common(geom);
+        }
+    }
+}
+
+/// One torque motor per joint, control range = effort limit; armature from the motor specs.
+fn add_motors(spec: &mut MjSpec, cfg: &SimConfig) -> Result<(), SimError> {
+    for joint in JOINTS {
+        let j = spec.joint_mut(joint.name).ok_or(SimError::Build {
+            step: "add motors",
+            reason: format!("no joint '{}'", joint.name),
+        })?;
+        if cfg.armature {
+            j.set_armature(joint.motor.armature);
+        }
+        let act = spec.add_actuator();
+        act.set_name(&format!("{}_motor", joint.name.trim_end_matches("_joint"))).map_err(build_err("add motors"))?;
+        act.set_to_motor();
+        act.set_trntype(MjtTrn::mjTRN_JOINT);
+        act.set_target(joint.name);
+        act.set_ctrllimited(MjtLimited::mjLIMITED_TRUE);
+        *act.ctrlrange_mut() = [-joint.motor.effort, joint.motor.effort];
+    }
+    Ok(())
+}
+
+fn set_options(spec: &mut MjSpec, cfg: &SimConfig) {
+    let opt = spec.option_mut();
+    opt.timestep = cfg.dt;
+    opt.integrator = MjtIntegrator::mjINT_IMPLICITFAST as i32;
+    opt.iterations = cfg.solver_iterations;
+    opt.ls_iterations = cfg.ls_iterations;
+}

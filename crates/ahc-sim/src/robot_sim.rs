@@ -1,0 +1,242 @@
+//! One simulated G1: its own `MjData` over a shared (or its own) model, the PD loop at the physics
+//! rate, the state read-out and divergence handling.
+//!
+//! Each physics substep runs `ctrl = PD(q, qd)`, `mj_step2`, `mj_step1`: the split keeps positions,
+//! contacts and velocities-dependent quantities (`xpos`, `cvel`) consistent with the integrated
+//! state at every read-out, at the cost of one `mj_step` per substep (MuJoCo's documented
+//! pattern for controllers that need up-to-date kinematics).
+
+use std::sync::Arc;
+
+use mujoco_rs::prelude::*;
+
+use crate::config::SimConfig;
+use crate::divergence::{DivergenceReason, WarningCounts, check_state};
+use crate::layout::Layout;
+use crate::math::{quat_normalize, quat_rotate_inverse};
+use crate::model::G1Model;
+use crate::pd::{PdController, decode_action};
+use crate::robot::{self, NUM_JOINTS};
+use crate::state::{ResetState, RobotState};
+
+/// One robot in its own `MjData`.
+pub struct RobotSim {
+    data: MjData<Arc<MjModel>>,
+    layout: Arc<Layout>,
+    /// PD law of this env (gains may be randomized per episode).
+    pub pd: PdController,
+    default_q: [f64; NUM_JOINTS],
+    action_scale: f64,
+    decimation: usize,
+    limits: crate::config::DivergenceLimits,
+    reset_state: ResetState,
+    state: RobotState,
+    warnings: WarningCounts,
+    /// Why the last step diverged (the env has been reset since), if it did.
+    pub last_divergence: Option<DivergenceReason>,
+}
+
+impl RobotSim {
+    /// A robot standing in the default pose at `origin` (world frame [m]).
+    pub fn new(g1: &G1Model, cfg: &SimConfig, origin: [f64; 3]) -> Self {
+        let (kp, kd) = cfg.gains.per_joint();
+        let default_q = cfg.default_q();
+        let mut sim = Self {
+            data: MjData::new(g1.model.clone()),
+            layout: g1.layout.clone(),
+            pd: PdController::new(kp, kd, robot::effort_limits()),
+            default_q,
+            action_scale: cfg.action_scale,
+            decimation: cfg.decimation,
+            limits: cfg.divergence.clone(),
+            reset_state: ResetState::standing(origin, cfg.standing_height, default_q),
+            state: RobotState::new(g1.layout.nbody),
+            warnings: WarningCounts::default(),
+            last_divergence: None,
+        };
+        let reset = sim.reset_state.clone();
+        sim.reset(&reset);
+        sim
+    }
+
+    /// The state read out after the last step or reset.
+    pub fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    /// Default joint angles [rad], paper order.
+    pub fn default_q(&self) -> &[f64; NUM_JOINTS] {
+        &self.default_q
+    }
+
+    /// The state this env returns to after a divergence.
+    pub fn set_reset_state(&mut self, state: ResetState) {
+        self.reset_state = state;
+    }
+
+    pub fn reset_state(&self) -> &ResetState {
+        &self.reset_state
+    }
+
+    /// MuJoCo's data, for what the API does not cover (applied forces in tests, rendering).
+    pub fn data(&self) -> &MjData<Arc<MjModel>> {
+        &self.data
+    }
+
+    pub fn data_mut(&mut self) -> &mut MjData<Arc<MjModel>> {
+        &mut self.data
+    }
+
+    /// Swaps in another model (a randomized copy of the shared one); the state is kept.
+    pub fn set_model(&mut self, model: Arc<MjModel>) {
+        self.data.swap_model(model);
+    }
+
+    /// Puts the robot in `reset` with zero applied forces and recomputes everything derived.
+    pub fn reset(&mut self, reset: &ResetState) {
+        self.data.reset();
+        let l = &self.layout;
+        {
+            let qpos = self.data.qpos_mut();
+            if l.free_base {
+                qpos[0..3].copy_from_slice(&reset.base_pos);
+                qpos[3..7].copy_from_slice(&quat_normalize(reset.base_quat));
+            }
+            for i in 0..NUM_JOINTS {
+                qpos[l.qpos_adr[i]] = reset.q[i];
+            }
+        }
+        {
+            let qvel = self.data.qvel_mut();
+            if l.free_base {
+                qvel[0..6].copy_from_slice(&reset.base_vel);
+            }
+            for i in 0..NUM_JOINTS {
+                qvel[l.dof_adr[i]] = reset.qd[i];
+            }
+        }
+        self.data.forward();
+        self.warnings = WarningCounts::read(&self.data);
+        self.state.q_target = reset.q;
+        self.state.tau = [0.0; NUM_JOINTS];
+        self.read_contacts();
+        self.read_kinematics();
+    }
+
+    /// Applies `action` (paper order, policy units) for one policy step: `decimation` physics
+    /// substeps of PD control toward `q_default + alpha * action`. On divergence the env is reset
+    /// to its reset state and the reason returned (also kept in `last_divergence`).
+    pub fn step(&mut self, action: &[f32]) -> Option<DivergenceReason> {
+        debug_assert_eq!(action.len(), NUM_JOINTS);
+        self.last_divergence = None;
+        if let Some(joint) = action.iter().position(|a| !a.is_finite()) {
+            return self.diverged(DivergenceReason::NonFiniteAction { joint });
+        }
+        let mut target = [0.0; NUM_JOINTS];
+        decode_action(&self.default_q, self.action_scale, action, &mut target);
+        self.step_targets(&target)
+    }
+
+    /// Like [`Self::step`] with joint position targets [rad] instead of actions.
+    pub fn step_targets(&mut self, target: &[f64; NUM_JOINTS]) -> Option<DivergenceReason> {
+        self.last_divergence = None;
+        self.state.q_target = *target;
+        let mut tau = [0.0; NUM_JOINTS];
+        for k in 0..self.decimation {
+            {
+                let (qpos, qvel) = (self.data.qpos(), self.data.qvel());
+                for i in 0..NUM_JOINTS {
+                    tau[i] = self.pd.torque(i, target[i], qpos[self.layout.qpos_adr[i]], qvel[self.layout.dof_adr[i]]);
+                }
+            }
+            let ctrl = self.data.ctrl_mut();
+            for i in 0..NUM_JOINTS {
+                ctrl[self.layout.actuator[i]] = tau[i];
+            }
+            self.data.step2();
+            if k + 1 == self.decimation {
+                self.read_contacts();
+            }
+            self.data.step1();
+            let now = WarningCounts::read(&self.data);
+            if let Some(warning) = now.new_since(&self.warnings) {
+                self.warnings = now;
+                return self.diverged(DivergenceReason::MujocoWarning { warning });
+            }
+        }
+        self.state.tau = tau;
+        self.read_kinematics();
+        match check_state(&self.state, &self.limits) {
+            Some(reason) => self.diverged(reason),
+            None => None,
+        }
+    }
+
+    fn diverged(&mut self, reason: DivergenceReason) -> Option<DivergenceReason> {
+        let reset = self.reset_state.clone();
+        self.reset(&reset);
+        self.last_divergence = Some(reason.clone());
+        Some(reason)
+    }
+
+    /// Contact forces per body and per foot, world frame (valid right after the solver ran).
+    fn read_contacts(&mut self) {
+        let s = &mut self.state;
+        s.body_force.iter_mut().for_each(|f| *f = [0.0; 3]);
+        s.body_contacts.iter_mut().for_each(|c| *c = 0);
+        let contacts = self.data.contact();
+        s.ncon = contacts.len();
+        for (id, c) in contacts.iter().enumerate() {
+            let f = self.data.contact_force(id);
+            let fr = &c.frame;
+            // Contact frame rows: normal (from geom1 to geom2), tangent 1, tangent 2. The force
+            // acts on geom2's body, its opposite on geom1's.
+            let world: [f64; 3] = std::array::from_fn(|k| f[0] * fr[k] + f[1] * fr[3 + k] + f[2] * fr[6 + k]);
+            let b1 = self.layout.geom_body[c.geom1 as usize];
+            let b2 = self.layout.geom_body[c.geom2 as usize];
+            for k in 0..3 {
+                s.body_force[b1][k] -= world[k];
+                s.body_force[b2][k] += world[k];
+            }
+            s.body_contacts[b1] = s.body_contacts[b1].saturating_add(1);
+            s.body_contacts[b2] = s.body_contacts[b2].saturating_add(1);
+        }
+        s.body_force[0] = [0.0; 3];
+        s.body_contacts[0] = 0;
+        for foot in 0..2 {
+            s.feet_force[foot] = s.body_force[self.layout.feet[foot]];
+        }
+    }
+
+    /// Base, joint, head and foot kinematics of the current state.
+    fn read_kinematics(&mut self) {
+        let (l, d, s) = (&self.layout, &self.data, &mut self.state);
+        let qpos = d.qpos();
+        let qvel = d.qvel();
+        let qacc = d.qacc();
+        s.time = d.time();
+        if l.free_base {
+            s.base_pos.copy_from_slice(&qpos[0..3]);
+            s.base_quat.copy_from_slice(&qpos[3..7]);
+            s.base_lin_vel_world.copy_from_slice(&qvel[0..3]);
+            s.base_ang_vel.copy_from_slice(&qvel[3..6]);
+        } else {
+            s.base_pos = d.xpos()[l.pelvis];
+            s.base_quat = d.xquat()[l.pelvis];
+        }
+        s.base_lin_vel = quat_rotate_inverse(&s.base_quat, &s.base_lin_vel_world);
+        s.gravity = quat_rotate_inverse(&s.base_quat, &[0.0, 0.0, -1.0]);
+        for i in 0..NUM_JOINTS {
+            s.q[i] = qpos[l.qpos_adr[i]];
+            s.qd[i] = qvel[l.dof_adr[i]];
+            s.qdd[i] = qacc[l.dof_adr[i]];
+        }
+        s.head_height = d.geom_xpos()[l.head_geom][2];
+        for foot in 0..2 {
+            let site = l.foot_sites[foot];
+            s.feet_pos[foot] = d.site_xpos()[site];
+            let v = d.object_velocity(MjtObjBase::mjOBJ_SITE, site, false);
+            s.feet_vel[foot] = [v[3], v[4], v[5]];
+        }
+    }
+}

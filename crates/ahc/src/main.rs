@@ -1,0 +1,43 @@
+//! `ahc`: train, evaluate and deploy adaptive humanoid controllers for the Unitree G1.
+//!
+//! Every subcommand has `--help`. This file only parses arguments and dispatches; each
+//! subcommand lives in `cmd/<name>.rs`.
+
+mod cmd;
+mod io;
+mod scene;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "ahc", version, about = "Adaptive humanoid control (AHC) for the Unitree G1", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Short simulated rollout on the plane and the terrain grid; writes a small report.
+    Rollout(cmd::rollout::Args),
+    /// Draw the training terrain grid (or the evaluation patches) as a PNG height map.
+    Terrain(cmd::terrain::Args),
+    /// Print the 20-DoF G1 as built: joints in paper order, limits, gains, bodies.
+    Robot(cmd::robot::Args),
+    /// Benchmarks that print comparable ratios.
+    Bench(cmd::bench::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Rollout(a) => cmd::rollout::run(a),
+        Command::Terrain(a) => cmd::terrain::run(a),
+        Command::Robot(a) => cmd::robot::run(a),
+        Command::Bench(a) => cmd::bench::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
