@@ -119,12 +119,15 @@ pub struct SimConfig {
     /// PD gains per joint group.
     pub gains: PdGains,
     /// Default joint angles [rad] by joint name; joints not named are 0. Defaults: mjlab's G1
-    /// "home" pose.
+    /// "knees bent" pose.
     pub default_pose: BTreeMap<String, f64>,
     /// Base height [m] above the ground for the standing reset in the default pose.
     pub standing_height: f64,
     /// Set the joints' armature to the motors' reflected inertia (stabilizes stiff PD).
     pub armature: bool,
+    /// Integrate the PD damping implicitly (see `robot_sim.rs`): without it, Kd 4 on the light
+    /// shoulder-yaw joint is unstable at dt 0.005 (Kd dt / I > 2), and the arms chatter.
+    pub implicit_damping: bool,
     /// Weld the pelvis to the world where it is built (legged_gym's `fix_base_link`): for tests
     /// and gain tuning. Static bodies are then not fused (the pelvis would fuse into the world).
     pub fixed_base: bool,
@@ -134,19 +137,20 @@ pub struct SimConfig {
 
 impl Default for SimConfig {
     fn default() -> Self {
+        // mjlab's G1 "knees bent" pose (hands clear of the hips, unlike its "home" pose).
         let pose = [
-            ("left_hip_pitch_joint", -0.1),
-            ("right_hip_pitch_joint", -0.1),
-            ("left_knee_joint", 0.3),
-            ("right_knee_joint", 0.3),
-            ("left_ankle_pitch_joint", -0.2),
-            ("right_ankle_pitch_joint", -0.2),
+            ("left_hip_pitch_joint", -0.312),
+            ("right_hip_pitch_joint", -0.312),
+            ("left_knee_joint", 0.669),
+            ("right_knee_joint", 0.669),
+            ("left_ankle_pitch_joint", -0.363),
+            ("right_ankle_pitch_joint", -0.363),
             ("left_shoulder_pitch_joint", 0.2),
             ("right_shoulder_pitch_joint", 0.2),
             ("left_shoulder_roll_joint", 0.2),
             ("right_shoulder_roll_joint", -0.2),
-            ("left_elbow_joint", 1.28),
-            ("right_elbow_joint", 1.28),
+            ("left_elbow_joint", 0.6),
+            ("right_elbow_joint", 0.6),
         ];
         Self {
             model_path: PathBuf::new(),
@@ -159,8 +163,9 @@ impl Default for SimConfig {
             action_scale: 0.25,
             gains: PdGains::default(),
             default_pose: pose.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
-            standing_height: 0.79,
+            standing_height: 0.76,
             armature: true,
+            implicit_damping: true,
             fixed_base: false,
             divergence: DivergenceLimits::default(),
         }

@@ -207,12 +207,19 @@ fn add_motors(spec: &mut MjSpec, cfg: &SimConfig) -> Result<(), SimError> {
         if cfg.armature {
             j.set_armature(joint.motor.armature);
         }
+        if cfg.implicit_damping {
+            j.damping_mut()[0] = cfg.gains.of(joint.group).kd;
+        }
         let act = spec.add_actuator();
         act.set_name(&format!("{}_motor", joint.name.trim_end_matches("_joint"))).map_err(build_err("add motors"))?;
         act.set_to_motor();
         act.set_trntype(MjtTrn::mjTRN_JOINT);
         act.set_target(joint.name);
-        act.set_ctrllimited(MjtLimited::mjLIMITED_TRUE);
+        // The PD torque is clamped at the effort limit in Rust; the range records the limit.
+        // With implicit damping the control also carries the damping that the joint's passive
+        // damper takes back out, so it may exceed the limit: the range is then not enforced.
+        let limited = if cfg.implicit_damping { MjtLimited::mjLIMITED_FALSE } else { MjtLimited::mjLIMITED_TRUE };
+        act.set_ctrllimited(limited);
         *act.ctrlrange_mut() = [-joint.motor.effort, joint.motor.effort];
     }
     Ok(())

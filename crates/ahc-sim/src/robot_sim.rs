@@ -1,6 +1,13 @@
 //! One simulated G1: its own `MjData` over a shared (or its own) model, the PD loop at the physics
 //! rate, the state read-out and divergence handling.
 //!
+//! PD with implicit damping: the model's joints carry a passive damper `D` (= the nominal Kd,
+//! integrated implicitly by MuJoCo's `implicitfast`), and each substep sends
+//! `ctrl = clamp(Kp (q_t - q) - Kd qd) + D qd`. At the current velocity the net joint torque is
+//! exactly the clamped PD torque (the value reported in `tau`), while the integrator sees the
+//! damping's derivative and stays stable at dt 0.005 for the light arm joints. Kd may be
+//! randomized per env without a model copy: `D` only needs to be near Kd.
+//!
 //! Each physics substep runs `ctrl = PD(q, qd)`, `mj_step2`, `mj_step1`: the split keeps positions,
 //! contacts and velocities-dependent quantities (`xpos`, `cvel`) consistent with the integrated
 //! state at every read-out, at the cost of one `mj_step` per substep (MuJoCo's documented
@@ -26,6 +33,8 @@ pub struct RobotSim {
     /// PD law of this env (gains may be randomized per episode).
     pub pd: PdController,
     default_q: [f64; NUM_JOINTS],
+    /// Passive joint damping in the model [N m s/rad], paper order (0 without implicit damping).
+    model_damping: [f64; NUM_JOINTS],
     action_scale: f64,
     decimation: usize,
     limits: crate::config::DivergenceLimits,
@@ -41,7 +50,9 @@ impl RobotSim {
     pub fn new(g1: &G1Model, cfg: &SimConfig, origin: [f64; 3]) -> Self {
         let (kp, kd) = cfg.gains.per_joint();
         let default_q = cfg.default_q();
+        let model_damping = std::array::from_fn(|i| g1.model.dof_damping()[g1.layout.dof_adr[i]]);
         let mut sim = Self {
+            model_damping,
             data: MjData::new(g1.model.clone()),
             layout: g1.layout.clone(),
             pd: PdController::new(kp, kd, robot::effort_limits()),
@@ -142,16 +153,19 @@ impl RobotSim {
         self.last_divergence = None;
         self.state.q_target = *target;
         let mut tau = [0.0; NUM_JOINTS];
+        let mut ctrl_now = [0.0; NUM_JOINTS];
         for k in 0..self.decimation {
             {
                 let (qpos, qvel) = (self.data.qpos(), self.data.qvel());
                 for i in 0..NUM_JOINTS {
-                    tau[i] = self.pd.torque(i, target[i], qpos[self.layout.qpos_adr[i]], qvel[self.layout.dof_adr[i]]);
+                    let qd = qvel[self.layout.dof_adr[i]];
+                    tau[i] = self.pd.torque(i, target[i], qpos[self.layout.qpos_adr[i]], qd);
+                    ctrl_now[i] = tau[i] + self.model_damping[i] * qd;
                 }
             }
             let ctrl = self.data.ctrl_mut();
             for i in 0..NUM_JOINTS {
-                ctrl[self.layout.actuator[i]] = tau[i];
+                ctrl[self.layout.actuator[i]] = ctrl_now[i];
             }
             self.data.step2();
             if k + 1 == self.decimation {
