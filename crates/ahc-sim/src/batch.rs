@@ -1,5 +1,7 @@
 //! N robots stepped in parallel over a thread pool. Each env owns its `MjData` (and may own a
 //! model copy); envs never share mutable state, so results do not depend on the thread count.
+//! With one thread the envs are stepped on the calling thread: handing each step to a pool
+//! worker and waking it costs as much as a physics step on a virtual machine.
 //!
 //! # Shapes
 //! - actions: `[num_envs * 20]` f32, row-major `[env][joint]`, paper joint order.
@@ -20,7 +22,8 @@ pub struct BatchSim {
     g1: G1Model,
     cfg: SimConfig,
     envs: Vec<RobotSim>,
-    pool: rayon::ThreadPool,
+    /// None for one thread (step inline).
+    pool: Option<rayon::ThreadPool>,
     steps: u64,
     events: Vec<DivergenceEvent>,
     total_divergences: u64,
@@ -41,20 +44,58 @@ impl BatchSim {
             return Err(SimError::Argument("num_envs must be >= 1".into()));
         }
         if !origins.is_empty() && origins.len() != num_envs {
-            return Err(SimError::Argument(format!("{} origins given for {num_envs} envs", origins.len())));
+            return Err(SimError::Argument(format!(
+                "{} origins given for {num_envs} envs",
+                origins.len()
+            )));
         }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .thread_name(|i| format!("ahc-sim-{i}"))
-            .build()
-            .map_err(|e| SimError::Argument(format!("cannot start {threads} threads: {e}")))?;
-        let envs = pool.install(|| {
-            (0..num_envs)
-                .into_par_iter()
-                .map(|i| RobotSim::new(&g1, &cfg, origins.get(i).copied().unwrap_or([0.0; 3])))
-                .collect()
-        });
-        Ok(Self { g1, cfg, envs, pool, steps: 0, events: Vec::new(), total_divergences: 0 })
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        };
+        let pool = if threads == 1 {
+            None
+        } else {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .thread_name(|i| format!("ahc-sim-{i}"))
+                    .build()
+                    .map_err(|e| {
+                        SimError::Argument(format!("cannot start {threads} threads: {e}"))
+                    })?,
+            )
+        };
+        let mut sim = Self {
+            g1,
+            cfg,
+            envs: Vec::new(),
+            pool,
+            steps: 0,
+            events: Vec::new(),
+            total_divergences: 0,
+        };
+        let (g1, cfg) = (&sim.g1, &sim.cfg);
+        let make = |i: usize| RobotSim::new(g1, cfg, origins.get(i).copied().unwrap_or([0.0; 3]));
+        sim.envs = match &sim.pool {
+            Some(pool) => pool.install(|| (0..num_envs).into_par_iter().map(make).collect()),
+            None => (0..num_envs).map(make).collect(),
+        };
+        Ok(sim)
+    }
+
+    /// Calls `f(env index, env)` for every env: in the pool, or on this thread without one.
+    fn for_each_env(&mut self, f: impl Fn(usize, &mut RobotSim) + Send + Sync) {
+        match &self.pool {
+            Some(pool) => pool.install(|| {
+                self.envs
+                    .par_iter_mut()
+                    .enumerate()
+                    .for_each(|(i, e)| f(i, e))
+            }),
+            None => self.envs.iter_mut().enumerate().for_each(|(i, e)| f(i, e)),
+        }
     }
 
     pub fn num_envs(&self) -> usize {
@@ -62,7 +103,7 @@ impl BatchSim {
     }
 
     pub fn threads(&self) -> usize {
-        self.pool.current_num_threads()
+        self.pool.as_ref().map_or(1, |p| p.current_num_threads())
     }
 
     pub fn config(&self) -> &SimConfig {
@@ -88,11 +129,8 @@ impl BatchSim {
                 n * NUM_JOINTS
             )));
         }
-        let envs = &mut self.envs;
-        self.pool.install(|| {
-            envs.par_iter_mut().zip(actions.par_chunks_exact(NUM_JOINTS)).for_each(|(env, a)| {
-                env.step(a);
-            })
+        self.for_each_env(|i, env| {
+            env.step(&actions[i * NUM_JOINTS..(i + 1) * NUM_JOINTS]);
         });
         self.steps += 1;
         self.collect_events();
@@ -102,13 +140,14 @@ impl BatchSim {
     /// Like [`Self::step`] with joint targets [rad], `[num_envs][20]`.
     pub fn step_targets(&mut self, targets: &[[f64; NUM_JOINTS]]) -> Result<(), SimError> {
         if targets.len() != self.envs.len() {
-            return Err(SimError::Argument(format!("{} targets for {} envs", targets.len(), self.envs.len())));
+            return Err(SimError::Argument(format!(
+                "{} targets for {} envs",
+                targets.len(),
+                self.envs.len()
+            )));
         }
-        let envs = &mut self.envs;
-        self.pool.install(|| {
-            envs.par_iter_mut().zip(targets.par_iter()).for_each(|(env, t)| {
-                env.step_targets(t);
-            })
+        self.for_each_env(|i, env| {
+            env.step_targets(&targets[i]);
         });
         self.steps += 1;
         self.collect_events();
@@ -144,6 +183,14 @@ impl BatchSim {
     pub fn reset(&mut self, i: usize, state: ResetState) {
         self.envs[i].reset(&state);
         self.envs[i].set_reset_state(state);
+    }
+
+    /// Resets every env to its reset state, in parallel.
+    pub fn reset_all(&mut self) {
+        self.for_each_env(|_, env| {
+            let r = env.reset_state().clone();
+            env.reset(&r);
+        });
     }
 
     pub fn state(&self, i: usize) -> &RobotState {

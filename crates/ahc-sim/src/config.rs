@@ -90,7 +90,11 @@ pub struct DivergenceLimits {
 
 impl Default for DivergenceLimits {
     fn default() -> Self {
-        Self { max_joint_speed: 200.0, max_base_speed: 50.0, max_base_distance: 1.0e4 }
+        Self {
+            max_joint_speed: 200.0,
+            max_base_speed: 50.0,
+            max_base_distance: 1.0e4,
+        }
     }
 }
 
@@ -175,7 +179,11 @@ impl Default for SimConfig {
 impl SimConfig {
     /// The paper's deployment rates: dt 0.002 s, decimation 10 (PD at 500 Hz, policy at 50 Hz).
     pub fn pd_500hz() -> Self {
-        Self { dt: 0.002, decimation: 10, ..Self::default() }
+        Self {
+            dt: 0.002,
+            decimation: 10,
+            ..Self::default()
+        }
     }
 
     /// Policy step [s].
@@ -185,28 +193,53 @@ impl SimConfig {
 
     /// Default joint angles [rad] in paper order.
     pub fn default_q(&self) -> [f64; NUM_JOINTS] {
-        std::array::from_fn(|i| self.default_pose.get(robot::JOINTS[i].name).copied().unwrap_or(0.0))
+        std::array::from_fn(|i| {
+            self.default_pose
+                .get(robot::JOINTS[i].name)
+                .copied()
+                .unwrap_or(0.0)
+        })
     }
 
     /// Checks every field; the error names the field and the bad value.
     pub fn validate(&self) -> Result<(), SimError> {
         let bad = |field: &str, value: String, why: &str| {
-            Err(SimError::Config { field: field.to_string(), value, reason: why.to_string() })
+            Err(SimError::Config {
+                field: field.to_string(),
+                value,
+                reason: why.to_string(),
+            })
         };
         if !(self.dt > 0.0 && self.dt <= 0.02) {
             return bad("dt", self.dt.to_string(), "must be in (0, 0.02] s");
         }
         if self.decimation == 0 || self.decimation > 100 {
-            return bad("decimation", self.decimation.to_string(), "must be in 1..=100");
+            return bad(
+                "decimation",
+                self.decimation.to_string(),
+                "must be in 1..=100",
+            );
         }
         if self.solver_iterations < 1 {
-            return bad("solver_iterations", self.solver_iterations.to_string(), "must be >= 1");
+            return bad(
+                "solver_iterations",
+                self.solver_iterations.to_string(),
+                "must be >= 1",
+            );
         }
         if self.ls_iterations < 1 {
-            return bad("ls_iterations", self.ls_iterations.to_string(), "must be >= 1");
+            return bad(
+                "ls_iterations",
+                self.ls_iterations.to_string(),
+                "must be >= 1",
+            );
         }
         if !(self.foot_friction > 0.0 && self.foot_friction.is_finite()) {
-            return bad("foot_friction", self.foot_friction.to_string(), "must be > 0");
+            return bad(
+                "foot_friction",
+                self.foot_friction.to_string(),
+                "must be > 0",
+            );
         }
         if !(self.action_scale > 0.0 && self.action_scale.is_finite()) {
             return bad("action_scale", self.action_scale.to_string(), "must be > 0");
@@ -219,7 +252,11 @@ impl SimConfig {
             ("elbow", self.gains.elbow),
         ] {
             if !(g.kp >= 0.0 && g.kd >= 0.0 && g.kp.is_finite() && g.kd.is_finite()) {
-                return bad(&format!("gains.{name}"), format!("{g:?}"), "kp and kd must be finite and >= 0");
+                return bad(
+                    &format!("gains.{name}"),
+                    format!("{g:?}"),
+                    "kp and kd must be finite and >= 0",
+                );
             }
         }
         for (name, angle) in &self.default_pose {
@@ -231,11 +268,19 @@ impl SimConfig {
                 );
             }
             if !angle.is_finite() {
-                return bad(&format!("default_pose.{name}"), angle.to_string(), "must be finite");
+                return bad(
+                    &format!("default_pose.{name}"),
+                    angle.to_string(),
+                    "must be finite",
+                );
             }
         }
         if !(self.standing_height > 0.3 && self.standing_height < 2.0) {
-            return bad("standing_height", self.standing_height.to_string(), "must be in (0.3, 2.0) m");
+            return bad(
+                "standing_height",
+                self.standing_height.to_string(),
+                "must be in (0.3, 2.0) m",
+            );
         }
         let d = &self.divergence;
         if !(d.max_joint_speed > 0.0 && d.max_base_speed > 0.0 && d.max_base_distance > 0.0) {

@@ -69,19 +69,30 @@ impl WarningCounts {
 
     /// The first warning whose count grew since `before`.
     pub fn new_since(&self, before: &Self) -> Option<&'static str> {
-        (0..UNSTABLE.len()).find(|&k| self.0[k] > before.0[k]).map(|k| UNSTABLE[k].1)
+        (0..UNSTABLE.len())
+            .find(|&k| self.0[k] > before.0[k])
+            .map(|k| UNSTABLE[k].1)
     }
 }
 
 /// Checks a read-out state against the limits.
 pub fn check_state(state: &RobotState, limits: &DivergenceLimits) -> Option<DivergenceReason> {
-    let finite = state.base_pos.iter().chain(&state.base_quat).chain(&state.base_lin_vel_world).all(|v| v.is_finite())
+    let finite = state
+        .base_pos
+        .iter()
+        .chain(&state.base_quat)
+        .chain(&state.base_lin_vel_world)
+        .all(|v| v.is_finite())
         && state.q.iter().chain(&state.qd).all(|v| v.is_finite());
     if !finite {
         return Some(DivergenceReason::NonFiniteState);
     }
-    if let Some((joint, speed)) =
-        state.qd.iter().map(|v| v.abs()).enumerate().find(|(_, s)| *s > limits.max_joint_speed)
+    if let Some((joint, speed)) = state
+        .qd
+        .iter()
+        .map(|v| v.abs())
+        .enumerate()
+        .find(|(_, s)| *s > limits.max_joint_speed)
     {
         return Some(DivergenceReason::JointSpeed { joint, speed });
     }

@@ -9,12 +9,18 @@ pub enum SimError {
          or point `model_path` / $AHC_G1_XML at mjlab's g1.xml"
     )]
     ModelNotFound { path: PathBuf },
-    #[error("cannot read the G1 model {path}: {reason} (is it mjlab 1.6.0's g1.xml? `make setup` reinstalls it)")]
+    #[error(
+        "cannot read the G1 model {path}: {reason} (is it mjlab 1.6.0's g1.xml? `make setup` reinstalls it)"
+    )]
     ModelInvalid { path: PathBuf, reason: String },
     #[error("building the 20-DoF model failed at step '{step}': {reason}")]
     Build { step: &'static str, reason: String },
     #[error("invalid simulator config: {field} = {value}: {reason}")]
-    Config { field: String, value: String, reason: String },
+    Config {
+        field: String,
+        value: String,
+        reason: String,
+    },
     #[error("invalid argument: {0}")]
     Argument(String),
 }

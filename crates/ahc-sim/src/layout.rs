@@ -62,16 +62,27 @@ impl Layout {
             actuator[i] = find(model, MjtObjBase::mjOBJ_ACTUATOR, &act_name)?;
         }
         let nbody = model.ffi().nbody as usize;
-        let body_names =
-            (0..nbody).map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("").to_string()).collect();
+        let body_names = (0..nbody)
+            .map(|b| {
+                model
+                    .id_to_name(MjtObjBase::mjOBJ_BODY, b)
+                    .unwrap_or("")
+                    .to_string()
+            })
+            .collect();
         Ok(Self {
             qpos_adr,
             dof_adr,
             actuator,
             range,
             pelvis: find(model, MjtObjBase::mjOBJ_BODY, names::PELVIS)?,
-            free_base: model.name_to_id(MjtObjBase::mjOBJ_JOINT, crate::model::FREE_JOINT).is_some(),
-            feet: [find(model, MjtObjBase::mjOBJ_BODY, names::FEET[0])?, find(model, MjtObjBase::mjOBJ_BODY, names::FEET[1])?],
+            free_base: model
+                .name_to_id(MjtObjBase::mjOBJ_JOINT, crate::model::FREE_JOINT)
+                .is_some(),
+            feet: [
+                find(model, MjtObjBase::mjOBJ_BODY, names::FEET[0])?,
+                find(model, MjtObjBase::mjOBJ_BODY, names::FEET[1])?,
+            ],
             foot_sites: [
                 find(model, MjtObjBase::mjOBJ_SITE, names::FOOT_SITES[0])?,
                 find(model, MjtObjBase::mjOBJ_SITE, names::FOOT_SITES[1])?,

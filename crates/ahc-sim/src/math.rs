@@ -5,7 +5,11 @@
 pub fn quat_rotate(q: &[f64; 4], v: &[f64; 3]) -> [f64; 3] {
     let [w, x, y, z] = *q;
     // t = 2 * (q_vec x v); v' = v + w t + q_vec x t
-    let t = [2.0 * (y * v[2] - z * v[1]), 2.0 * (z * v[0] - x * v[2]), 2.0 * (x * v[1] - y * v[0])];
+    let t = [
+        2.0 * (y * v[2] - z * v[1]),
+        2.0 * (z * v[0] - x * v[2]),
+        2.0 * (x * v[1] - y * v[0]),
+    ];
     [
         v[0] + w * t[0] + (y * t[2] - z * t[1]),
         v[1] + w * t[1] + (z * t[0] - x * t[2]),
@@ -22,7 +26,11 @@ pub fn quat_rotate_inverse(q: &[f64; 4], v: &[f64; 3]) -> [f64; 3] {
 /// Normalizes a quaternion; returns the identity for a zero one.
 pub fn quat_normalize(q: [f64; 4]) -> [f64; 4] {
     let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
-    if n > 0.0 { [q[0] / n, q[1] / n, q[2] / n, q[3] / n] } else { [1.0, 0.0, 0.0, 0.0] }
+    if n > 0.0 {
+        [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
+    } else {
+        [1.0, 0.0, 0.0, 0.0]
+    }
 }
 
 /// Quaternion of a rotation by `angle` [rad] about the unit `axis`.
@@ -49,7 +57,10 @@ mod tests {
     fn rotation_about_z_by_90_degrees_maps_x_to_y() {
         let q = quat_from_axis_angle([0.0, 0.0, 1.0], std::f64::consts::FRAC_PI_2);
         assert!(close(quat_rotate(&q, &[1.0, 0.0, 0.0]), [0.0, 1.0, 0.0]));
-        assert!(close(quat_rotate_inverse(&q, &[0.0, 1.0, 0.0]), [1.0, 0.0, 0.0]));
+        assert!(close(
+            quat_rotate_inverse(&q, &[0.0, 1.0, 0.0]),
+            [1.0, 0.0, 0.0]
+        ));
         assert!((yaw(&q) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     }
 
@@ -58,6 +69,9 @@ mod tests {
         // Pitched +90 deg about y: the body x axis points down, so gravity (0,0,-1) in the world
         // is +x in the body frame.
         let q = quat_from_axis_angle([0.0, 1.0, 0.0], std::f64::consts::FRAC_PI_2);
-        assert!(close(quat_rotate_inverse(&q, &[0.0, 0.0, -1.0]), [1.0, 0.0, 0.0]));
+        assert!(close(
+            quat_rotate_inverse(&q, &[0.0, 0.0, -1.0]),
+            [1.0, 0.0, 0.0]
+        ));
     }
 }

@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use ahc_terrain::HeightField;
 use mujoco_rs::prelude::*;
-use mujoco_rs::wrappers::mj_editing::{MjtLimited, MjsGeom, SpecItem};
+use mujoco_rs::wrappers::mj_editing::{MjsGeom, MjtLimited, SpecItem};
 
 use crate::config::{Collisions, SimConfig};
 use crate::error::SimError;
@@ -45,27 +45,45 @@ pub struct G1Model {
 }
 
 fn build_err(step: &'static str) -> impl Fn(MjEditError) -> SimError {
-    move |e| SimError::Build { step, reason: e.to_string() }
+    move |e| SimError::Build {
+        step,
+        reason: e.to_string(),
+    }
 }
 
 /// Builds and compiles the 20-DoF G1 on `ground` with the rates and gains of `cfg`.
 pub fn build_g1(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError> {
     cfg.validate()?;
-    let path = if cfg.model_path.as_os_str().is_empty() { paths::default_g1_xml() } else { cfg.model_path.clone() };
+    let path = if cfg.model_path.as_os_str().is_empty() {
+        paths::default_g1_xml()
+    } else {
+        cfg.model_path.clone()
+    };
     if !path.is_file() {
         return Err(SimError::ModelNotFound { path });
     }
-    let mut spec =
-        MjSpec::from_xml(&path).map_err(|e| SimError::ModelInvalid { path: path.clone(), reason: e.to_string() })?;
-    for name in JOINTS.iter().map(|j| j.name).chain(LOCKED_JOINTS).chain(LOCKED_BODIES.iter().copied()) {
+    let mut spec = MjSpec::from_xml(&path).map_err(|e| SimError::ModelInvalid {
+        path: path.clone(),
+        reason: e.to_string(),
+    })?;
+    for name in JOINTS
+        .iter()
+        .map(|j| j.name)
+        .chain(LOCKED_JOINTS)
+        .chain(LOCKED_BODIES.iter().copied())
+    {
         let found = spec.joint(name).is_some() || spec.body(name).is_some();
         if !found {
-            return Err(SimError::ModelInvalid { path, reason: format!("it has no joint or body '{name}'") });
+            return Err(SimError::ModelInvalid {
+                path,
+                reason: format!("it has no joint or body '{name}'"),
+            });
         }
     }
 
     delete_locked(&mut spec)?;
-    spec.discard_visual().map_err(build_err("discard visual geoms"))?;
+    spec.discard_visual()
+        .map_err(build_err("discard visual geoms"))?;
     if cfg.fixed_base {
         let base = spec.joint_mut(FREE_JOINT).ok_or(SimError::Build {
             step: "fix the base",
@@ -79,7 +97,8 @@ pub fn build_g1(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError
             pelvis.pos_mut()[2] = cfg.standing_height + 0.2;
         }
     } else {
-        spec.fuse_static().map_err(build_err("fuse static bodies"))?;
+        spec.fuse_static()
+            .map_err(build_err("fuse static bodies"))?;
     }
     set_collisions(&mut spec, cfg);
     add_ground(&mut spec, ground);
@@ -88,7 +107,10 @@ pub fn build_g1(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError
 
     let model = spec.compile().map_err(build_err("compile"))?;
     let layout = Layout::resolve(&model)?;
-    Ok(G1Model { model: Arc::new(model), layout: Arc::new(layout) })
+    Ok(G1Model {
+        model: Arc::new(model),
+        layout: Arc::new(layout),
+    })
 }
 
 /// Deletes the `<exclude>` pairs that name locked bodies, then the locked joints.
@@ -96,8 +118,8 @@ fn delete_locked(spec: &mut MjSpec) -> Result<(), SimError> {
     loop {
         let mut deleted = false;
         for exclude in spec.exclude_iter_mut() {
-            let names_locked =
-                LOCKED_BODIES.contains(&exclude.bodyname1()) || LOCKED_BODIES.contains(&exclude.bodyname2());
+            let names_locked = LOCKED_BODIES.contains(&exclude.bodyname1())
+                || LOCKED_BODIES.contains(&exclude.bodyname2());
             if names_locked {
                 // SAFETY: the element is deleted once, and the iterator is dropped right after
                 // (we break out and restart the scan).
@@ -122,7 +144,9 @@ fn delete_locked(spec: &mut MjSpec) -> Result<(), SimError> {
 }
 
 fn is_foot_geom(name: &str) -> bool {
-    robot::names::FOOT_GEOM_PREFIXES.iter().any(|p| name.starts_with(p) && name.ends_with("_collision"))
+    robot::names::FOOT_GEOM_PREFIXES
+        .iter()
+        .any(|p| name.starts_with(p) && name.ends_with("_collision"))
 }
 
 /// mjlab's collision set-ups: soles condim 3 with priority over the ground and the configured
@@ -134,7 +158,11 @@ fn set_collisions(spec: &mut MjSpec, cfg: &SimConfig) {
             geom.set_condim(3);
             geom.set_priority(1);
             geom.friction_mut()[0] = cfg.foot_friction;
-            geom.set_contype(if cfg.collisions == Collisions::Full { 1 } else { 0 });
+            geom.set_contype(if cfg.collisions == Collisions::Full {
+                1
+            } else {
+                0
+            });
             geom.set_conaffinity(1);
         } else if name.ends_with("_collision") {
             geom.set_condim(1);
@@ -177,7 +205,11 @@ fn add_ground(spec: &mut MjSpec, ground: Ground<'_>) {
             // normalized data and place the geom at the field's lowest point.
             let (lo, hi) = field.min_max();
             let range = f64::from(hi - lo).max(1e-3);
-            let data: Vec<f32> = field.heights.iter().map(|h| ((f64::from(*h - lo)) / range) as f32).collect();
+            let data: Vec<f32> = field
+                .heights
+                .iter()
+                .map(|h| ((f64::from(*h - lo)) / range) as f32)
+                .collect();
             let half_x = 0.5 * f64::from(field.cell) * (field.nx - 1) as f64;
             let half_y = 0.5 * f64::from(field.cell) * (field.ny - 1) as f64;
             let hfield = spec.add_hfield();
@@ -190,8 +222,11 @@ fn add_ground(spec: &mut MjSpec, ground: Ground<'_>) {
             geom.set_name(GROUND_GEOM).expect("unique ground name");
             geom.set_type(MjtGeomBase::mjGEOM_HFIELD);
             geom.set_hfieldname(TERRAIN_HFIELD);
-            *geom.pos_mut() =
-                [f64::from(field.origin[0]) + half_x, f64::from(field.origin[1]) + half_y, f64::from(lo)];
+            *geom.pos_mut() = [
+                f64::from(field.origin[0]) + half_x,
+                f64::from(field.origin[1]) + half_y,
+                f64::from(lo),
+            ];
             ground_geom_common(geom);
         }
     }
@@ -211,14 +246,19 @@ fn add_motors(spec: &mut MjSpec, cfg: &SimConfig) -> Result<(), SimError> {
             j.damping_mut()[0] = cfg.gains.of(joint.group).kd;
         }
         let act = spec.add_actuator();
-        act.set_name(&format!("{}_motor", joint.name.trim_end_matches("_joint"))).map_err(build_err("add motors"))?;
+        act.set_name(&format!("{}_motor", joint.name.trim_end_matches("_joint")))
+            .map_err(build_err("add motors"))?;
         act.set_to_motor();
         act.set_trntype(MjtTrn::mjTRN_JOINT);
         act.set_target(joint.name);
         // The PD torque is clamped at the effort limit in Rust; the range records the limit.
         // With implicit damping the control also carries the damping that the joint's passive
         // damper takes back out, so it may exceed the limit: the range is then not enforced.
-        let limited = if cfg.implicit_damping { MjtLimited::mjLIMITED_FALSE } else { MjtLimited::mjLIMITED_TRUE };
+        let limited = if cfg.implicit_damping {
+            MjtLimited::mjLIMITED_FALSE
+        } else {
+            MjtLimited::mjLIMITED_TRUE
+        };
         act.set_ctrllimited(limited);
         *act.ctrlrange_mut() = [-joint.motor.effort, joint.motor.effort];
     }

@@ -23,7 +23,13 @@ pub struct PdController {
 
 impl PdController {
     pub fn new(kp: [f64; NUM_JOINTS], kd: [f64; NUM_JOINTS], effort: [f64; NUM_JOINTS]) -> Self {
-        Self { kp, kd, effort, strength: [1.0; NUM_JOINTS], offset: [0.0; NUM_JOINTS] }
+        Self {
+            kp,
+            kd,
+            effort,
+            strength: [1.0; NUM_JOINTS],
+            offset: [0.0; NUM_JOINTS],
+        }
     }
 
     /// Torque [N m] of joint `i` at position `q` [rad] and speed `qd` [rad/s] toward `target`.
@@ -36,7 +42,12 @@ impl PdController {
 
 /// Decodes a policy action into joint targets: `q_target = q_default + alpha * a`.
 #[inline]
-pub fn decode_action(default_q: &[f64; NUM_JOINTS], alpha: f64, action: &[f32], target: &mut [f64; NUM_JOINTS]) {
+pub fn decode_action(
+    default_q: &[f64; NUM_JOINTS],
+    alpha: f64,
+    action: &[f32],
+    target: &mut [f64; NUM_JOINTS],
+) {
     for i in 0..NUM_JOINTS {
         target[i] = default_q[i] + alpha * f64::from(action[i]);
     }

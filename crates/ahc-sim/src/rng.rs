@@ -17,7 +17,9 @@ pub fn mix(mut z: u64) -> u64 {
 
 /// A stream for one env and one purpose (a short tag such as `"actions"` or `"reset"`).
 pub fn stream(seed: u64, env: usize, purpose: &str) -> Rng {
-    let tag = purpose.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3));
+    let tag = purpose.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    });
     let s = mix(mix(mix(seed) ^ env as u64) ^ tag);
     let hi = mix(s ^ 0x5851_F42D_4C95_7F2D);
     Pcg64Mcg::from_seed(((u128::from(hi) << 64) | u128::from(s)).to_le_bytes())

@@ -47,16 +47,36 @@ pub struct Motor {
 }
 
 /// Unitree 7520-14 (hip pitch, hip yaw).
-pub const MOTOR_7520_14: Motor = Motor { armature: 0.010_177_520, effort: 88.0, velocity: 32.0 };
+pub const MOTOR_7520_14: Motor = Motor {
+    armature: 0.010_177_520,
+    effort: 88.0,
+    velocity: 32.0,
+};
 /// Unitree 7520-22 (knee).
-pub const MOTOR_7520_22: Motor = Motor { armature: 0.025_101_925, effort: 139.0, velocity: 20.0 };
+pub const MOTOR_7520_22: Motor = Motor {
+    armature: 0.025_101_925,
+    effort: 139.0,
+    velocity: 20.0,
+};
 /// Hip roll: mjlab models it as a 7520-22 (armature used here), Unitree's URDF limits it to
 /// 88 N m and 32 rad/s (used here: the issue asks for the URDF's joint effort limits).
-pub const MOTOR_HIP_ROLL: Motor = Motor { armature: 0.025_101_925, effort: 88.0, velocity: 32.0 };
+pub const MOTOR_HIP_ROLL: Motor = Motor {
+    armature: 0.025_101_925,
+    effort: 88.0,
+    velocity: 32.0,
+};
 /// Unitree 5020 (shoulders, elbow).
-pub const MOTOR_5020: Motor = Motor { armature: 0.003_609_725, effort: 25.0, velocity: 37.0 };
+pub const MOTOR_5020: Motor = Motor {
+    armature: 0.003_609_725,
+    effort: 25.0,
+    velocity: 37.0,
+};
 /// Two 5020 motors driving an ankle joint through its linkage.
-pub const MOTOR_ANKLE: Motor = Motor { armature: 2.0 * 0.003_609_725, effort: 50.0, velocity: 37.0 };
+pub const MOTOR_ANKLE: Motor = Motor {
+    armature: 2.0 * 0.003_609_725,
+    effort: 50.0,
+    velocity: 37.0,
+};
 
 /// One actuated joint of the paper's G1.
 #[derive(Clone, Copy, Debug)]
@@ -70,8 +90,20 @@ pub struct JointInfo {
     pub motor: Motor,
 }
 
-const fn j(name: &'static str, motor_index: usize, side: Side, group: GainGroup, motor: Motor) -> JointInfo {
-    JointInfo { name, motor_index, side, group, motor }
+const fn j(
+    name: &'static str,
+    motor_index: usize,
+    side: Side,
+    group: GainGroup,
+    motor: Motor,
+) -> JointInfo {
+    JointInfo {
+        name,
+        motor_index,
+        side,
+        group,
+        motor,
+    }
 }
 
 use GainGroup::*;
@@ -95,7 +127,13 @@ pub const JOINTS: [JointInfo; NUM_JOINTS] = [
     j("left_shoulder_roll_joint", 16, Left, Shoulder, MOTOR_5020),
     j("left_shoulder_yaw_joint", 17, Left, Shoulder, MOTOR_5020),
     j("left_elbow_joint", 18, Left, Elbow, MOTOR_5020),
-    j("right_shoulder_pitch_joint", 22, Right, Shoulder, MOTOR_5020),
+    j(
+        "right_shoulder_pitch_joint",
+        22,
+        Right,
+        Shoulder,
+        MOTOR_5020,
+    ),
     j("right_shoulder_roll_joint", 23, Right, Shoulder, MOTOR_5020),
     j("right_shoulder_yaw_joint", 24, Right, Shoulder, MOTOR_5020),
     j("right_elbow_joint", 25, Right, Elbow, MOTOR_5020),
@@ -150,7 +188,11 @@ pub fn joint_index(name: &str) -> Option<usize> {
 
 /// Indices in paper order of the joints of one gain group.
 pub fn joints_of(group: GainGroup) -> impl Iterator<Item = usize> {
-    JOINTS.iter().enumerate().filter(move |(_, j)| j.group == group).map(|(i, _)| i)
+    JOINTS
+        .iter()
+        .enumerate()
+        .filter(move |(_, j)| j.group == group)
+        .map(|(i, _)| i)
 }
 
 /// Effort limits [N m] in paper order.

@@ -159,7 +159,9 @@ impl RobotSim {
                 let (qpos, qvel) = (self.data.qpos(), self.data.qvel());
                 for i in 0..NUM_JOINTS {
                     let qd = qvel[self.layout.dof_adr[i]];
-                    tau[i] = self.pd.torque(i, target[i], qpos[self.layout.qpos_adr[i]], qd);
+                    tau[i] = self
+                        .pd
+                        .torque(i, target[i], qpos[self.layout.qpos_adr[i]], qd);
                     ctrl_now[i] = tau[i] + self.model_damping[i] * qd;
                 }
             }
@@ -205,7 +207,8 @@ impl RobotSim {
             let fr = &c.frame;
             // Contact frame rows: normal (from geom1 to geom2), tangent 1, tangent 2. The force
             // acts on geom2's body, its opposite on geom1's.
-            let world: [f64; 3] = std::array::from_fn(|k| f[0] * fr[k] + f[1] * fr[3 + k] + f[2] * fr[6 + k]);
+            let world: [f64; 3] =
+                std::array::from_fn(|k| f[0] * fr[k] + f[1] * fr[3 + k] + f[2] * fr[6 + k]);
             let b1 = self.layout.geom_body[c.geom1 as usize];
             let b2 = self.layout.geom_body[c.geom2 as usize];
             for k in 0..3 {

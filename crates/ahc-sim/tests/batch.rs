@@ -16,7 +16,13 @@ fn batch(threads: usize) -> BatchSim {
 
 /// Random actions in [-1, 1] from each env's own stream.
 fn random_actions(rngs: &mut [ahc_sim::rng::Rng]) -> Vec<f32> {
-    rngs.iter_mut().flat_map(|r| (0..NUM_JOINTS).map(|_| r.random_range(-1.0f32..1.0)).collect::<Vec<_>>()).collect()
+    rngs.iter_mut()
+        .flat_map(|r| {
+            (0..NUM_JOINTS)
+                .map(|_| r.random_range(-1.0f32..1.0))
+                .collect::<Vec<_>>()
+        })
+        .collect()
 }
 
 fn rollout(threads: usize, steps: usize) -> Vec<Vec<f64>> {
@@ -25,7 +31,17 @@ fn rollout(threads: usize, steps: usize) -> Vec<Vec<f64>> {
     for _ in 0..steps {
         sim.step(&random_actions(&mut rngs)).unwrap();
     }
-    sim.states().map(|s| s.base_pos.iter().chain(&s.base_quat).chain(&s.q).chain(&s.qd).copied().collect()).collect()
+    sim.states()
+        .map(|s| {
+            s.base_pos
+                .iter()
+                .chain(&s.base_quat)
+                .chain(&s.q)
+                .chain(&s.qd)
+                .copied()
+                .collect()
+        })
+        .collect()
 }
 
 #[test]
@@ -55,7 +71,10 @@ fn nan_action_resets_only_that_env() {
     let events = sim.divergences();
     assert_eq!(events.len(), 1, "{events:?}");
     assert_eq!(events[0].env, 2);
-    assert_eq!(events[0].reason, DivergenceReason::NonFiniteAction { joint: 5 });
+    assert_eq!(
+        events[0].reason,
+        DivergenceReason::NonFiniteAction { joint: 5 }
+    );
     // Env 2 is back at its reset state; the others are exactly where the reference is.
     assert_eq!(sim.state(2).time, 0.0);
     assert_eq!(sim.state(2).base_pos, sim.env(2).reset_state().base_pos);
@@ -82,7 +101,10 @@ fn absurd_torque_is_detected_and_reset() {
     assert_eq!(events.len(), 1, "{events:?}");
     assert_eq!(events[0].env, 4);
     assert!(
-        matches!(events[0].reason, DivergenceReason::MujocoWarning { .. } | DivergenceReason::JointSpeed { .. }),
+        matches!(
+            events[0].reason,
+            DivergenceReason::MujocoWarning { .. } | DivergenceReason::JointSpeed { .. }
+        ),
         "{:?}",
         events[0].reason
     );

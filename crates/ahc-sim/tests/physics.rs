@@ -9,7 +9,10 @@ const G: f64 = 9.81;
 
 #[test]
 fn pd_holds_the_default_pose_with_the_base_fixed() {
-    let cfg = SimConfig { fixed_base: true, ..SimConfig::default() };
+    let cfg = SimConfig {
+        fixed_base: true,
+        ..SimConfig::default()
+    };
     let g1 = build_g1(&cfg, Ground::Plane).unwrap();
     let mut sim = RobotSim::new(&g1, &cfg, [0.0; 3]);
     let zero = [0.0f32; NUM_JOINTS];
@@ -21,8 +24,17 @@ fn pd_holds_the_default_pose_with_the_base_fixed() {
     let default_q = cfg.default_q();
     for i in 0..NUM_JOINTS {
         // Gravity sag of a hanging leg under Kp 40..200: well under 0.05 rad.
-        assert!((s.q[i] - default_q[i]).abs() < 0.05, "joint {i}: q {} vs default {}", s.q[i], default_q[i]);
-        assert!(s.qd[i].abs() < 1e-3, "joint {i} still moves: {} rad/s", s.qd[i]);
+        assert!(
+            (s.q[i] - default_q[i]).abs() < 0.05,
+            "joint {i}: q {} vs default {}",
+            s.q[i],
+            default_q[i]
+        );
+        assert!(
+            s.qd[i].abs() < 1e-3,
+            "joint {i} still moves: {} rad/s",
+            s.qd[i]
+        );
     }
     assert_eq!(s.base_lin_vel, [0.0; 3], "the base is welded");
 }
@@ -41,25 +53,47 @@ fn released_robot_lands_and_its_feet_carry_its_weight() {
         sim.step(&zero);
         let s = sim.state();
         if step >= 10 {
-            assert!(s.gravity[2] < -0.97, "still upright at step {step}: gravity {:?}", s.gravity);
-            assert!(s.foot_in_contact(0, 1.0) && s.foot_in_contact(1, 1.0), "both feet down at step {step}");
+            assert!(
+                s.gravity[2] < -0.97,
+                "still upright at step {step}: gravity {:?}",
+                s.gravity
+            );
+            assert!(
+                s.foot_in_contact(0, 1.0) && s.foot_in_contact(1, 1.0),
+                "both feet down at step {step}"
+            );
             sum += s.feet_force[0][2] + s.feet_force[1][2];
             n += 1;
             // The feet carry everything: no other body touches the ground.
-            let other: f64 = s.body_force.iter().enumerate()
+            let other: f64 = s
+                .body_force
+                .iter()
+                .enumerate()
                 .filter(|(b, _)| !g1.layout.feet.contains(b))
                 .map(|(_, f)| f[2].abs())
                 .sum();
-            assert!(other < 1e-6, "non-foot contact force {other} N at step {step}");
+            assert!(
+                other < 1e-6,
+                "non-foot contact force {other} N at step {step}"
+            );
         }
     }
     let mean = sum / n as f64;
-    assert!((mean / weight - 1.0).abs() < 0.05, "mean foot force {mean:.1} N vs weight {weight:.1} N");
+    assert!(
+        (mean / weight - 1.0).abs() < 0.05,
+        "mean foot force {mean:.1} N vs weight {weight:.1} N"
+    );
 }
 
 fn lying(sim: &mut RobotSim, cfg: &SimConfig, pitch: f64) {
     let q = quat_from_axis_angle([0.0, 1.0, 0.0], pitch);
-    sim.reset(&ResetState { base_pos: [0.0, 0.0, 0.3], base_quat: q, base_vel: [0.0; 6], q: cfg.default_q(), qd: [0.0; NUM_JOINTS] });
+    sim.reset(&ResetState {
+        base_pos: [0.0, 0.0, 0.3],
+        base_quat: q,
+        base_vel: [0.0; 6],
+        q: cfg.default_q(),
+        qd: [0.0; NUM_JOINTS],
+    });
 }
 
 #[test]
@@ -69,18 +103,45 @@ fn robot_laid_on_its_back_or_front_comes_to_rest() {
     let mut sim = RobotSim::new(&g1, &cfg, [0.0; 3]);
     // Supine: pitched -90 deg about y (body x, the chest's forward axis, points up), so gravity
     // in the base frame is -x. Prone: +90 deg, gravity +x.
-    for (name, pitch, gx) in [("supine", -std::f64::consts::FRAC_PI_2, -1.0), ("prone", std::f64::consts::FRAC_PI_2, 1.0)] {
+    for (name, pitch, gx) in [
+        ("supine", -std::f64::consts::FRAC_PI_2, -1.0),
+        ("prone", std::f64::consts::FRAC_PI_2, 1.0),
+    ] {
         lying(&mut sim, &cfg, pitch);
         for _ in 0..150 {
             // 3 s
-            assert!(sim.step(&[0.0; NUM_JOINTS]).is_none(), "{name}: no divergence");
+            assert!(
+                sim.step(&[0.0; NUM_JOINTS]).is_none(),
+                "{name}: no divergence"
+            );
         }
         let s = sim.state();
-        let speed = s.base_lin_vel_world.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let speed = s
+            .base_lin_vel_world
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt();
         assert!(speed < 0.02, "{name}: base still moves at {speed} m/s");
-        assert!(s.qd.iter().all(|v| v.abs() < 0.05), "{name}: joints still move: {:?}", s.qd);
-        assert!(s.base_pos[2] < 0.25, "{name}: the pelvis rests low ({} m)", s.base_pos[2]);
-        assert!(s.head_height < 0.3, "{name}: the head is on the ground ({} m)", s.head_height);
-        assert!((s.gravity[0] - gx).abs() < 0.25, "{name}: gravity in base frame {:?}", s.gravity);
+        assert!(
+            s.qd.iter().all(|v| v.abs() < 0.05),
+            "{name}: joints still move: {:?}",
+            s.qd
+        );
+        assert!(
+            s.base_pos[2] < 0.25,
+            "{name}: the pelvis rests low ({} m)",
+            s.base_pos[2]
+        );
+        assert!(
+            s.head_height < 0.3,
+            "{name}: the head is on the ground ({} m)",
+            s.head_height
+        );
+        assert!(
+            (s.gravity[0] - gx).abs() < 0.25,
+            "{name}: gravity in base frame {:?}",
+            s.gravity
+        );
     }
 }

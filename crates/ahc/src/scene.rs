@@ -26,9 +26,11 @@ pub struct Scene {
 /// (level i / columns % levels, column i % columns).
 pub fn build(kind: SceneKind, cfg: &SimConfig, num_envs: usize, seed: u64) -> Result<Scene> {
     match kind {
-        SceneKind::Plane => {
-            Ok(Scene { g1: build_g1(cfg, Ground::Plane)?, origins: vec![[0.0; 3]; num_envs], terrain: None })
-        }
+        SceneKind::Plane => Ok(Scene {
+            g1: build_g1(cfg, Ground::Plane)?,
+            origins: vec![[0.0; 3]; num_envs],
+            terrain: None,
+        }),
         SceneKind::Grid => {
             let terrain = build_grid(&TerrainGridConfig::default(), seed)?;
             let g1 = build_g1(cfg, Ground::Terrain(&terrain.field))?;
@@ -39,7 +41,11 @@ pub fn build(kind: SceneKind, cfg: &SimConfig, num_envs: usize, seed: u64) -> Re
                     terrain.env_origin(level, column).map(f64::from)
                 })
                 .collect();
-            Ok(Scene { g1, origins, terrain: Some(terrain) })
+            Ok(Scene {
+                g1,
+                origins,
+                terrain: Some(terrain),
+            })
         }
     }
 }

@@ -1,0 +1,132 @@
+//! The `ahc` program end to end: every subcommand documents itself, the terrain is drawn, the
+//! rollout writes its report, the benchmark prints its JSON, bad input names what is wrong.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn ahc(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ahc"))
+        .args(args)
+        .output()
+        .expect("ahc runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ahc-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    let (ok, out, _) = ahc(&["--help"]);
+    assert!(ok);
+    for sub in ["rollout", "terrain", "robot", "bench"] {
+        assert!(out.contains(sub), "top-level help lists {sub}");
+        let (ok, out, _) = ahc(&[sub, "--help"]);
+        assert!(ok && out.contains("Usage: ahc"), "{sub} --help: {out}");
+    }
+    let (ok, out, _) = ahc(&["bench", "sim", "--help"]);
+    assert!(ok && out.contains("--json"));
+}
+
+#[test]
+fn terrain_png_is_written() {
+    let dir = scratch("terrain");
+    let png = dir.join("grid.png");
+    let (ok, out, err) = ahc(&["terrain", "--png", png.to_str().unwrap(), "--seed", "4"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("120 patches"), "{out}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    assert!(
+        bytes.len() > 10_000,
+        "a 961 x 1121 picture, {} bytes",
+        bytes.len()
+    );
+}
+
+#[test]
+fn rollout_writes_a_report_that_adds_up() {
+    let dir = scratch("rollout");
+    let (ok, _, err) = ahc(&[
+        "rollout",
+        "--envs",
+        "2",
+        "--seconds",
+        "0.6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap();
+    let scenes = report["scenes"].as_array().unwrap();
+    assert_eq!(scenes.len(), 2, "plane and grid");
+    for s in scenes {
+        assert_eq!(s["policy_steps"], 30, "0.6 s at 50 Hz");
+        assert_eq!(s["divergences"], 0);
+        // Standing for 0.2-0.6 s: the feet carry the robot's weight (within 20 %).
+        let ratio = s["upright_foot_force_over_weight"].as_f64().unwrap();
+        assert!((0.8..1.2).contains(&ratio), "{ratio}");
+    }
+    assert!(
+        dir.join("report.md").is_file()
+            && dir.join("terrain.png").is_file()
+            && dir.join("sim.toml").is_file()
+    );
+}
+
+#[test]
+fn bench_prints_comparable_json() {
+    let args = [
+        "bench",
+        "sim",
+        "--envs",
+        "2",
+        "--steps",
+        "10",
+        "--episode",
+        "10",
+        "--repeats",
+        "1",
+        "--scenes",
+        "plane",
+        "--json",
+    ];
+    let (ok, out, err) = ahc(&args);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let r = &v["results"][0];
+    for key in [
+        "floor",
+        "batch_1_thread",
+        "batch_n_threads",
+        "ratio_1_thread_to_floor",
+        "speedup_n_threads",
+    ] {
+        assert!(r[key].as_f64().unwrap() > 0.0, "{key}: {r}");
+    }
+}
+
+#[test]
+fn bad_config_names_the_file_and_field() {
+    let dir = scratch("badcfg");
+    let cfg = dir.join("sim.toml");
+    std::fs::write(&cfg, "dt = 0.005\ndecimaton = 4\n").unwrap();
+    let (ok, _, err) = ahc(&["robot", "--config", cfg.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        err.contains("sim.toml") && err.contains("decimaton"),
+        "{err}"
+    );
+    std::fs::write(&cfg, "dt = 0.5\n").unwrap();
+    let (ok, _, err) = ahc(&["robot", "--config", cfg.to_str().unwrap()]);
+    assert!(!ok && err.contains("dt = 0.5"), "{err}");
+}
