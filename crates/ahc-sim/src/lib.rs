@@ -16,6 +16,7 @@ pub mod config;
 pub mod divergence;
 pub mod error;
 pub mod layout;
+pub mod logging;
 pub mod math;
 pub mod model;
 pub mod paths;

@@ -30,6 +30,8 @@ enum Command {
 
 fn main() {
     let cli = Cli::parse();
+    // SAFETY: no other thread exists yet.
+    unsafe { ahc_sim::logging::route_to_stderr() };
     let result = match cli.command {
         Command::Rollout(a) => cmd::rollout::run(a),
         Command::Terrain(a) => cmd::terrain::run(a),
