@@ -24,6 +24,8 @@ pub struct Layout {
     pub free_base: bool,
     /// Body ids of the feet, left then right.
     pub feet: [usize; 2],
+    /// Body ids of the thighs, left then right.
+    pub thighs: [usize; 2],
     /// Site ids under the soles, left then right.
     pub foot_sites: [usize; 2],
     /// Geom id of the head sphere.
@@ -82,6 +84,10 @@ impl Layout {
             feet: [
                 find(model, MjtObjBase::mjOBJ_BODY, names::FEET[0])?,
                 find(model, MjtObjBase::mjOBJ_BODY, names::FEET[1])?,
+            ],
+            thighs: [
+                find(model, MjtObjBase::mjOBJ_BODY, names::THIGHS[0])?,
+                find(model, MjtObjBase::mjOBJ_BODY, names::THIGHS[1])?,
             ],
             foot_sites: [
                 find(model, MjtObjBase::mjOBJ_SITE, names::FOOT_SITES[0])?,

@@ -171,6 +171,8 @@ pub mod names {
     pub const PELVIS: &str = "pelvis";
     /// Foot bodies (ankle roll links), left then right.
     pub const FEET: [&str; 2] = ["left_ankle_roll_link", "right_ankle_roll_link"];
+    /// Thigh bodies (hip yaw links, which carry the thigh capsules), left then right.
+    pub const THIGHS: [&str; 2] = ["left_hip_yaw_link", "right_hip_yaw_link"];
     /// Sites under the soles, left then right.
     pub const FOOT_SITES: [&str; 2] = ["left_foot", "right_foot"];
     /// Collision sphere of the head; its centre height is the "head height".

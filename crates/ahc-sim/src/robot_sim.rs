@@ -249,6 +249,9 @@ impl RobotSim {
             s.qdd[i] = qacc[l.dof_adr[i]];
         }
         s.head_height = d.geom_xpos()[l.head_geom][2];
+        for (k, &thigh) in l.thighs.iter().enumerate() {
+            s.thigh_gravity[k] = quat_rotate_inverse(&d.xquat()[thigh], &[0.0, 0.0, -1.0]);
+        }
         for foot in 0..2 {
             let site = l.foot_sites[foot];
             s.feet_pos[foot] = d.site_xpos()[site];

@@ -34,6 +34,9 @@ pub struct RobotState {
     pub tau: [f64; NUM_JOINTS],
     /// PD targets of the last policy step [rad], paper order.
     pub q_target: [f64; NUM_JOINTS],
+    /// Unit gravity direction in each thigh's frame, left then right: z = -1 when the thigh
+    /// hangs straight (HoST's thigh-orientation term).
+    pub thigh_gravity: [[f64; 3]; 2],
     /// World z of the head sphere's centre [m].
     pub head_height: f64,
     /// Sole site positions, world frame [m], left then right.
