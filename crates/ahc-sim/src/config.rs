@@ -80,7 +80,8 @@ impl PdGains {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DivergenceLimits {
-    /// Largest plausible joint speed [rad/s] (motors peak at 37).
+    /// Largest plausible joint speed [rad/s] (motors peak at 37; tasks terminate far below,
+    /// e.g. HoST at 300: this is the simulator's own safety net).
     pub max_joint_speed: f64,
     /// Largest plausible base linear speed [m/s].
     pub max_base_speed: f64,
@@ -91,7 +92,7 @@ pub struct DivergenceLimits {
 impl Default for DivergenceLimits {
     fn default() -> Self {
         Self {
-            max_joint_speed: 200.0,
+            max_joint_speed: 1000.0,
             max_base_speed: 50.0,
             max_base_distance: 1.0e4,
         }

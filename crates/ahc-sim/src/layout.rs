@@ -30,6 +30,8 @@ pub struct Layout {
     pub foot_sites: [usize; 2],
     /// Geom id of the head sphere.
     pub head_geom: usize,
+    /// Geom ids of the 14 sole capsules.
+    pub foot_geoms: Vec<usize>,
     /// Geom id of the ground (plane or height field).
     pub ground_geom: usize,
     /// Body of each geom (copy of `geom_bodyid`).
@@ -95,6 +97,13 @@ impl Layout {
             ],
             head_geom: find(model, MjtObjBase::mjOBJ_GEOM, names::HEAD_GEOM)?,
             ground_geom: find(model, MjtObjBase::mjOBJ_GEOM, GROUND_GEOM)?,
+            foot_geoms: (0..model.ffi().ngeom as usize)
+                .filter(|&g| {
+                    model
+                        .id_to_name(MjtObjBase::mjOBJ_GEOM, g)
+                        .is_some_and(crate::model::is_foot_geom)
+                })
+                .collect(),
             geom_body: model.geom_bodyid().iter().map(|b| *b as usize).collect(),
             nbody,
             body_names,

@@ -7,6 +7,7 @@
 //! - [`pd`]: the PD law and the action decoding shared with deployment.
 //! - [`robot_sim`]: one robot in its own `MjData`: PD at the physics rate, state read-out,
 //!   divergence reset. [`batch`]: N of them over a thread pool ([`BatchSim`]).
+//! - [`physics`]: per-episode model parameters (friction, restitution, masses) on a model copy.
 //! - [`state`]: what is read out ([`RobotState`]) and where a reset puts the robot.
 //! - [`divergence`]: what counts as a diverged simulation.
 //! - [`rng`]: named, seeded random streams.
@@ -21,6 +22,7 @@ pub mod math;
 pub mod model;
 pub mod paths;
 pub mod pd;
+pub mod physics;
 pub mod rng;
 pub mod robot;
 pub mod robot_sim;

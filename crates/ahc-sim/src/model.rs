@@ -143,7 +143,8 @@ fn delete_locked(spec: &mut MjSpec) -> Result<(), SimError> {
     Ok(())
 }
 
-fn is_foot_geom(name: &str) -> bool {
+/// Whether a geom is one of the 14 sole capsules (`left_foot1_collision` ...).
+pub fn is_foot_geom(name: &str) -> bool {
     robot::names::FOOT_GEOM_PREFIXES
         .iter()
         .any(|p| name.starts_with(p) && name.ends_with("_collision"))

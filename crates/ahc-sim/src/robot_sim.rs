@@ -26,6 +26,10 @@ use crate::pd::{PdController, decode_action};
 use crate::robot::{self, NUM_JOINTS};
 use crate::state::{ResetState, RobotState};
 
+/// Policy steps of target history kept for the action delay: delays up to
+/// `(TARGET_HISTORY - 1) * decimation` substeps (100 ms at both of the paper's rates).
+pub const TARGET_HISTORY: usize = 8;
+
 /// One robot in its own `MjData`.
 pub struct RobotSim {
     data: MjData<Arc<MjModel>>,
@@ -39,6 +43,13 @@ pub struct RobotSim {
     decimation: usize,
     limits: crate::config::DivergenceLimits,
     reset_state: ResetState,
+    /// The last [`TARGET_HISTORY`] policy targets, newest at `history_head`.
+    targets: [[f64; NUM_JOINTS]; TARGET_HISTORY],
+    history_head: usize,
+    /// Actuation delay in physics substeps (action delay randomization; 0 = none).
+    delay_substeps: usize,
+    /// False: the motors apply no torque (HoST's unactuated start; the robot falls limp).
+    actuated: bool,
     state: RobotState,
     warnings: WarningCounts,
     /// Why the last step diverged (the env has been reset since), if it did.
@@ -61,6 +72,10 @@ impl RobotSim {
             decimation: cfg.decimation,
             limits: cfg.divergence.clone(),
             reset_state: ResetState::standing(origin, cfg.standing_height, default_q),
+            targets: [default_q; TARGET_HISTORY],
+            history_head: 0,
+            delay_substeps: 0,
+            actuated: true,
             state: RobotState::new(g1.layout.nbody),
             warnings: WarningCounts::default(),
             last_divergence: None,
@@ -103,6 +118,11 @@ impl RobotSim {
         self.data.swap_model(model);
     }
 
+    /// The model this env steps (shared, or its own randomized copy).
+    pub fn model(&self) -> &MjModel {
+        self.data.model()
+    }
+
     /// Puts the robot in `reset` with zero applied forces and recomputes everything derived.
     pub fn reset(&mut self, reset: &ResetState) {
         self.data.reset();
@@ -129,6 +149,7 @@ impl RobotSim {
         self.data.forward();
         self.warnings = WarningCounts::read(&self.data);
         self.state.q_target = reset.q;
+        self.targets = [reset.q; TARGET_HISTORY];
         self.state.tau = [0.0; NUM_JOINTS];
         self.read_contacts();
         self.read_kinematics();
@@ -148,20 +169,56 @@ impl RobotSim {
         self.step_targets(&target)
     }
 
+    /// Sets the actuation delay [physics substeps]: the PD tracks the target commanded that many
+    /// substeps earlier. Errors past what the target history holds.
+    pub fn set_delay_substeps(&mut self, delay: usize) -> Result<(), crate::SimError> {
+        let max = (TARGET_HISTORY - 1) * self.decimation;
+        if delay > max {
+            return Err(crate::SimError::Argument(format!(
+                "action delay of {delay} substeps exceeds the maximum {max}"
+            )));
+        }
+        self.delay_substeps = delay;
+        Ok(())
+    }
+
+    /// Switches the motors on or off. Off, every joint torque is zero (the control still
+    /// cancels the model's implicit damper, so the joints are really limp).
+    pub fn set_actuated(&mut self, on: bool) {
+        self.actuated = on;
+    }
+
+    /// The target in force at substep `k` of this policy step, given the delay: the one commanded
+    /// `ceil((delay - k) / decimation)` policy steps ago when `delay > k`, else the newest.
+    fn delayed_target(&self, k: usize) -> &[f64; NUM_JOINTS] {
+        let back = if self.delay_substeps > k {
+            (self.delay_substeps - k).div_ceil(self.decimation)
+        } else {
+            0
+        };
+        &self.targets[(self.history_head + TARGET_HISTORY - back) % TARGET_HISTORY]
+    }
+
     /// Like [`Self::step`] with joint position targets [rad] instead of actions.
     pub fn step_targets(&mut self, target: &[f64; NUM_JOINTS]) -> Option<DivergenceReason> {
         self.last_divergence = None;
-        self.state.q_target = *target;
+        self.history_head = (self.history_head + 1) % TARGET_HISTORY;
+        self.targets[self.history_head] = *target;
         let mut tau = [0.0; NUM_JOINTS];
         let mut ctrl_now = [0.0; NUM_JOINTS];
         for k in 0..self.decimation {
+            let target = *self.delayed_target(k);
+            self.state.q_target = target;
             {
                 let (qpos, qvel) = (self.data.qpos(), self.data.qvel());
                 for i in 0..NUM_JOINTS {
                     let qd = qvel[self.layout.dof_adr[i]];
-                    tau[i] = self
-                        .pd
-                        .torque(i, target[i], qpos[self.layout.qpos_adr[i]], qd);
+                    tau[i] = if self.actuated {
+                        self.pd
+                            .torque(i, target[i], qpos[self.layout.qpos_adr[i]], qd)
+                    } else {
+                        0.0
+                    };
                     ctrl_now[i] = tau[i] + self.model_damping[i] * qd;
                 }
             }

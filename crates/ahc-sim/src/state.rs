@@ -32,7 +32,8 @@ pub struct RobotState {
     pub qdd: [f64; NUM_JOINTS],
     /// Torques applied in the last substep [N m], paper order.
     pub tau: [f64; NUM_JOINTS],
-    /// PD targets of the last policy step [rad], paper order.
+    /// PD targets in force in the last substep [rad], paper order (the commanded ones, or older
+    /// ones under an action delay).
     pub q_target: [f64; NUM_JOINTS],
     /// Unit gravity direction in each thigh's frame, left then right: z = -1 when the thigh
     /// hangs straight (HoST's thigh-orientation term).

@@ -24,6 +24,8 @@ enum Command {
     Terrain(cmd::terrain::Args),
     /// Print the 20-DoF G1 as built: joints in paper order, limits, gains, bodies.
     Robot(cmd::robot::Args),
+    /// A task's observation layout, reward terms and randomization, then a random-action rollout.
+    Env(cmd::env::Args),
     /// Benchmarks that print comparable ratios.
     Bench(cmd::bench::Args),
 }
@@ -36,6 +38,7 @@ fn main() {
         Command::Rollout(a) => cmd::rollout::run(a),
         Command::Terrain(a) => cmd::terrain::run(a),
         Command::Robot(a) => cmd::robot::run(a),
+        Command::Env(a) => cmd::env::run(a),
         Command::Bench(a) => cmd::bench::run(a),
     };
     if let Err(e) = result {

@@ -25,6 +25,129 @@ pub struct Args {
 enum What {
     /// Bare mj_step floor vs the batched simulator on 1 thread and on all threads.
     Sim(SimArgs),
+    /// The environments (observations, rewards, resets) against the bare batched simulator.
+    Env(EnvArgs),
+}
+
+#[derive(clap::Args)]
+struct EnvArgs {
+    /// Environments.
+    #[arg(long, default_value_t = 64)]
+    envs: usize,
+    /// Policy steps per measurement.
+    #[arg(long, default_value_t = 150)]
+    steps: usize,
+    /// Measurements; the best of each is reported.
+    #[arg(long, default_value_t = 3)]
+    repeats: usize,
+    /// Threads (0 = one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct EnvResult {
+    task: &'static str,
+    /// Bare BatchSim, env steps/s.
+    sim: f64,
+    /// VecEnv with observations, rewards, resets, randomization, env steps/s.
+    env: f64,
+    /// env / sim (target >= 0.85).
+    ratio: f64,
+}
+
+/// The env set up so that its physics matches a bare batch driven by the same actions: no
+/// randomization (no model copies, delays or gain changes), no terminations or time-outs, motors
+/// on from the start. What remains is the env's own work: observations with noise, history,
+/// privileged observations, every reward term, feet bookkeeping.
+fn same_physics(mut cfg: ahc_env::EnvConfig) -> ahc_env::EnvConfig {
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.walk.episode_length = 1e6;
+    cfg.walk.min_base_height = f64::NEG_INFINITY;
+    cfg.walk.max_gravity_z = 2.0;
+    cfg.walk.terminate_contacts.clear();
+    cfg.recover.episode_length = 1e6;
+    cfg.recover.unactuated = 0.0;
+    cfg.recover.max_joint_speed = f64::INFINITY;
+    cfg.recover.max_base_speed = f64::INFINITY;
+    cfg
+}
+
+fn bench_env(a: EnvArgs) -> Result<()> {
+    use ahc_env::{EnvConfig, VecEnv};
+    use ahc_sim::rng::stream;
+    use rand::Rng;
+    let mut results = Vec::new();
+    for (name, cfg) in [
+        ("walk", same_physics(EnvConfig::walk())),
+        ("recover", same_physics(EnvConfig::recover())),
+    ] {
+        let n = a.envs;
+        let mut env = VecEnv::new(cfg.clone(), n, a.threads, 0)?;
+        let g1 = ahc_sim::build_g1(&cfg.sim, ahc_sim::Ground::Plane)?;
+        let mut sim = BatchSim::new(g1, cfg.sim.clone(), n, &[], a.threads)?;
+        let mut rng = stream(0, 0, "bench-env");
+        // The same random actions for both, drawn before timing.
+        let actions: Vec<Vec<f32>> = (0..a.steps)
+            .map(|_| {
+                (0..n * NUM_JOINTS)
+                    .map(|_| rng.random_range(-0.5f32..=0.5))
+                    .collect()
+            })
+            .collect();
+        let (mut best_sim, mut best_env) = (0.0f64, 0.0f64);
+        for r in 0..a.repeats.max(1) {
+            if !a.json {
+                eprintln!("bench env: {name}: repeat {}/{} ...", r + 1, a.repeats);
+            }
+            // New episodes for the env; the bare batch starts from the same states.
+            env.reset_all();
+            for (i, slot) in env.slots().iter().enumerate() {
+                sim.reset(i, slot.sim.reset_state().clone());
+            }
+            let t = Instant::now();
+            for act in &actions {
+                sim.step(act)?;
+            }
+            best_sim = best_sim.max((a.steps * n) as f64 / t.elapsed().as_secs_f64());
+            let t = Instant::now();
+            for act in &actions {
+                env.step(act)?;
+            }
+            best_env = best_env.max((a.steps * n) as f64 / t.elapsed().as_secs_f64());
+        }
+        results.push(EnvResult {
+            task: name,
+            sim: best_sim,
+            env: best_env,
+            ratio: best_env / best_sim,
+        });
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&results)?);
+    } else {
+        println!(
+            "ahc bench env: {} envs x {} policy steps, random actions, plane (env steps/s, best of {})",
+            a.envs, a.steps, a.repeats
+        );
+        println!(
+            "{:<8} {:>12} {:>12} {:>10}",
+            "task", "bare sim", "env", "env / sim"
+        );
+        for r in &results {
+            println!(
+                "{:<8} {:>12.0} {:>12.0} {:>10.3}",
+                r.task, r.sim, r.env, r.ratio
+            );
+        }
+        println!(
+            "target: env / sim >= 0.85 (same start states and actions; env randomization and terminations off)"
+        );
+    }
+    Ok(())
 }
 
 #[derive(clap::Args)]
@@ -81,6 +204,7 @@ struct Report {
 pub fn run(args: Args) -> Result<()> {
     match args.what {
         What::Sim(a) => bench_sim(a),
+        What::Env(a) => bench_env(a),
     }
 }
 

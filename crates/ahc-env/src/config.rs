@@ -1,0 +1,311 @@
+//! Environment configuration: which task, the simulator, the scene, observations, commands,
+//! randomization and the task's own settings. `EnvConfig::walk()` and `EnvConfig::recover()` are
+//! the paper's stage-1 set-ups; every field can be overridden from TOML (`deny_unknown_fields`:
+//! a misspelled key is an error that names it).
+
+use std::collections::BTreeMap;
+
+use ahc_sim::SimConfig;
+use ahc_terrain::TerrainGridConfig;
+use serde::{Deserialize, Serialize};
+
+use crate::command::CommandConfig;
+use crate::error::EnvError;
+use crate::obs::{ObsNoise, ObsScales};
+use crate::randomization::RandomizationConfig;
+use crate::terms::recover::RecoverTermParams;
+use crate::terms::walk::WalkTermParams;
+
+/// The two behaviors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TaskKind {
+    /// Walking on velocity commands.
+    Walk,
+    /// Standing up from supine or prone.
+    Recover,
+}
+
+/// Where the envs live.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneKind {
+    /// A plane (stage 1).
+    Plane,
+    /// The terrain grid with its curriculum (fine-tuning).
+    Grid,
+}
+
+/// Settings of the walking task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WalkConfig {
+    /// Episode length [s].
+    pub episode_length: f64,
+    /// Term parameters.
+    pub terms: WalkTermParams,
+    /// Scale overrides by term name (0 switches a term off).
+    pub scales: BTreeMap<String, f64>,
+    /// Bodies whose contact ends the episode (the torso is fused into the pelvis).
+    pub terminate_contacts: Vec<String>,
+    /// Bodies counted by the collision term.
+    pub collision_bodies: Vec<String>,
+    /// The episode ends when the base is lower than this above the terrain [m].
+    pub min_base_height: f64,
+    /// The episode ends when the base tilts so far that gravity's base-frame z exceeds this
+    /// (-1 upright, 0 lying on the side).
+    pub max_gravity_z: f64,
+}
+
+impl Default for WalkConfig {
+    fn default() -> Self {
+        let both = |s: &str| vec![format!("left_{s}"), format!("right_{s}")];
+        Self {
+            episode_length: 20.0,
+            terms: WalkTermParams::default(),
+            scales: BTreeMap::new(),
+            terminate_contacts: vec!["pelvis".into()],
+            collision_bodies: [
+                both("hip_roll_link"),
+                both("hip_yaw_link"),
+                both("knee_link"),
+                both("elbow_link"),
+            ]
+            .concat(),
+            min_base_height: 0.4,
+            max_gravity_z: -0.5,
+        }
+    }
+}
+
+/// HoST's upward-force curriculum: an upward force on the base while the robot is rising,
+/// lowered whenever the resetting envs' mean head height passes a threshold.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ForceCurriculum {
+    pub enabled: bool,
+    /// Initial force as a share of the robot's weight.
+    pub initial_share: f64,
+    /// Decrease per update [N].
+    pub step: f64,
+    /// Mean head height of resetting envs [m] that triggers a decrease.
+    pub head_height: f64,
+    /// Apply while -gravity_z (base uprightness) exceeds this.
+    pub min_uprightness: f64,
+}
+
+impl Default for ForceCurriculum {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            initial_share: 0.6,
+            step: 20.0,
+            head_height: 0.9,
+            min_uprightness: 0.5,
+        }
+    }
+}
+
+/// Settings of the recovery task (HoST's set-up).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RecoverConfig {
+    /// Episode length [s] (HoST: 10).
+    pub episode_length: f64,
+    pub terms: RecoverTermParams,
+    /// Scale overrides by term name (0 switches a term off).
+    pub scales: BTreeMap<String, f64>,
+    /// Weights of the four groups in the multi-critic advantage (HoST: task 2.5, style 1,
+    /// regularization 0.1, post-task 1).
+    pub group_weights: BTreeMap<String, f64>,
+    /// Unactuated start [s] (HoST: 0.6): the robot falls limp.
+    pub unactuated: f64,
+    /// Base height of the fallen start above the terrain [m] (HoST: 0.5).
+    pub spawn_height: f64,
+    /// Share of prone starts (the rest are supine).
+    pub prone_share: f64,
+    /// Termination: any joint faster than this [rad/s] (HoST: 300).
+    pub max_joint_speed: f64,
+    /// Termination: base faster than this [m/s] (HoST: 20).
+    pub max_base_speed: f64,
+    pub force_curriculum: ForceCurriculum,
+}
+
+impl Default for RecoverConfig {
+    fn default() -> Self {
+        Self {
+            episode_length: 10.0,
+            terms: RecoverTermParams::default(),
+            scales: BTreeMap::new(),
+            group_weights: [
+                ("task", 2.5),
+                ("style", 1.0),
+                ("regularization", 0.1),
+                ("post_task", 1.0),
+            ]
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect(),
+            unactuated: 0.6,
+            spawn_height: 0.5,
+            prone_share: 0.5,
+            max_joint_speed: 300.0,
+            max_base_speed: 20.0,
+            force_curriculum: ForceCurriculum::default(),
+        }
+    }
+}
+
+/// Everything an environment needs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvConfig {
+    pub task: TaskKind,
+    pub scene: SceneKind,
+    pub sim: SimConfig,
+    /// Used when `scene = "grid"`.
+    pub terrain: TerrainGridConfig,
+    /// Steps of observation history for the teachers' encoder (paper: 10).
+    pub history_len: usize,
+    pub obs_scales: ObsScales,
+    pub obs_noise: ObsNoise,
+    /// Walking commands (the recovery task's command is zero).
+    pub command: CommandConfig,
+    pub randomization: RandomizationConfig,
+    pub walk: WalkConfig,
+    pub recover: RecoverConfig,
+    /// Multiply rewards by the policy step (legged_gym's and HoST's convention: scales per second).
+    pub scale_by_dt: bool,
+    /// Shrinks joint position / velocity / torque limits for the limit terms (legged_gym: 0.9).
+    pub soft_limit_factor: f64,
+    /// Vertical foot force that counts as contact [N].
+    pub contact_threshold: f64,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        Self {
+            task: TaskKind::Walk,
+            scene: SceneKind::Plane,
+            sim: SimConfig::default(),
+            terrain: TerrainGridConfig::default(),
+            history_len: 10,
+            obs_scales: ObsScales::default(),
+            obs_noise: ObsNoise::default(),
+            command: CommandConfig::default(),
+            randomization: RandomizationConfig::default(),
+            walk: WalkConfig::default(),
+            recover: RecoverConfig::default(),
+            scale_by_dt: true,
+            soft_limit_factor: 0.9,
+            contact_threshold: 1.0,
+        }
+    }
+}
+
+impl EnvConfig {
+    /// The paper's walking teacher set-up (plane).
+    pub fn walk() -> Self {
+        Self {
+            task: TaskKind::Walk,
+            ..Self::default()
+        }
+    }
+
+    /// The paper's recovery teacher set-up (plane).
+    pub fn recover() -> Self {
+        Self {
+            task: TaskKind::Recover,
+            ..Self::default()
+        }
+    }
+
+    pub fn for_task(task: TaskKind) -> Self {
+        match task {
+            TaskKind::Walk => Self::walk(),
+            TaskKind::Recover => Self::recover(),
+        }
+    }
+
+    /// Episode length of the configured task [s].
+    pub fn episode_length(&self) -> f64 {
+        match self.task {
+            TaskKind::Walk => self.walk.episode_length,
+            TaskKind::Recover => self.recover.episode_length,
+        }
+    }
+
+    /// Checks every part; errors name the field.
+    pub fn validate(&self) -> Result<(), EnvError> {
+        self.sim.validate()?;
+        if self.scene == SceneKind::Grid {
+            self.terrain.validate()?;
+        }
+        self.command.validate()?;
+        let max_delay_ms =
+            (ahc_sim::robot_sim::TARGET_HISTORY - 1) as f64 * self.sim.policy_dt() * 1e3;
+        self.randomization.validate(max_delay_ms)?;
+        if self.history_len == 0 || self.history_len > 100 {
+            return Err(EnvError::config(
+                "history_len",
+                self.history_len,
+                "must be in 1..=100",
+            ));
+        }
+        if !(self.soft_limit_factor > 0.0 && self.soft_limit_factor <= 1.0) {
+            return Err(EnvError::config(
+                "soft_limit_factor",
+                self.soft_limit_factor,
+                "must be in (0, 1]",
+            ));
+        }
+        for (field, v) in [
+            ("walk.episode_length", self.walk.episode_length),
+            ("recover.episode_length", self.recover.episode_length),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(EnvError::config(field, v, "must be > 0 s"));
+            }
+        }
+        self.walk
+            .terms
+            .validate()
+            .map_err(|e| EnvError::config("walk.terms", e, "invalid"))?;
+        self.recover
+            .terms
+            .validate()
+            .map_err(|e| EnvError::config("recover.terms", e, "invalid"))?;
+        let r = &self.recover;
+        if !(r.unactuated >= 0.0 && r.unactuated < r.episode_length) {
+            return Err(EnvError::config(
+                "recover.unactuated",
+                r.unactuated,
+                "must be in [0, episode_length) s",
+            ));
+        }
+        if !(0.0..=1.0).contains(&r.prone_share) {
+            return Err(EnvError::config(
+                "recover.prone_share",
+                r.prone_share,
+                "must be in [0, 1]",
+            ));
+        }
+        for (k, w) in &r.group_weights {
+            if !["task", "style", "regularization", "post_task"].contains(&k.as_str()) {
+                return Err(EnvError::config(
+                    "recover.group_weights",
+                    k,
+                    "is not a group (task, style, regularization, post_task)",
+                ));
+            }
+            if !w.is_finite() {
+                return Err(EnvError::config(
+                    &format!("recover.group_weights.{k}"),
+                    w,
+                    "must be finite",
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,31 @@
+//! ahc-env: the two behaviors of AHC as vectorized environments.
+//!
+//! - [`vec_env`]: [`VecEnv`], the batched API (reset, step -> observations, privileged
+//!   observations, rewards per group, terminated / truncated, episode sums per term).
+//! - [`slot`]: one env: command, actions, feet, episode clock, randomization, history.
+//! - [`config`]: [`EnvConfig`] with the walk and recover presets.
+//! - [`obs`]: the 69-dim proprioception and the privileged observation; [`history`]: the
+//!   10-step history.
+//! - [`command`]: velocity commands; [`randomization`]: the paper's 12 randomization terms.
+//! - [`context`]: what a reward term sees ([`StepContext`]); [`term`]: the [`Term`] trait;
+//!   [`terms`]: the paper's walking and recovery terms; [`term_set`]: a task's terms after
+//!   config, grouped.
+
+pub mod command;
+pub mod config;
+pub mod context;
+pub mod error;
+pub mod history;
+pub mod obs;
+pub mod randomization;
+pub mod slot;
+pub mod term;
+pub mod term_set;
+pub mod terms;
+pub mod vec_env;
+
+pub use config::{EnvConfig, SceneKind, TaskKind};
+pub use context::{FeetState, RobotInfo, StepContext};
+pub use error::EnvError;
+pub use term::{Combine, RewardGroup, Term, TermEntry};
+pub use vec_env::{EpisodeStats, VecEnv};

@@ -1,0 +1,254 @@
+//! Domain randomization: the 12 terms of the paper's table, resampled at every episode, each
+//! switchable and with its range in config; random pushes as an option.
+//!
+//! Where each lands: friction, restitution, base CoM offset, payload and link mass on the env's
+//! own model copy (`ahc_sim::physics`); Kp, Kd, motor strength and actuation offset in its PD
+//! controller (per joint); the action delay in its target history; the initial joint angle
+//! scale and offset in its reset state.
+
+use ahc_sim::physics::PhysicsParams;
+use ahc_sim::{NUM_JOINTS, layout::Layout};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::EnvError;
+
+/// One randomized quantity: on/off and its uniform range.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Uniform {
+    pub enabled: bool,
+    /// [low, high], in the unit of the field's doc.
+    pub range: [f64; 2],
+}
+
+impl Uniform {
+    const fn on(lo: f64, hi: f64) -> Self {
+        Self {
+            enabled: true,
+            range: [lo, hi],
+        }
+    }
+
+    /// A sample, or `nominal` when switched off.
+    pub fn sample(&self, rng: &mut impl Rng, nominal: f64) -> f64 {
+        if self.enabled {
+            self.range[0] + (self.range[1] - self.range[0]) * rng.random::<f64>()
+        } else {
+            nominal
+        }
+    }
+}
+
+/// Random pushes: a velocity kick of the base every `interval` seconds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PushConfig {
+    pub enabled: bool,
+    /// Seconds between pushes.
+    pub interval: f64,
+    /// Largest horizontal velocity change [m/s].
+    pub max_speed: f64,
+}
+
+impl Default for PushConfig {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            interval: 8.0,
+            max_speed: 0.5,
+        }
+    }
+}
+
+/// The paper's table "Domain Randomization Settings".
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RandomizationConfig {
+    /// Coefficient of restitution of the ground [-].
+    pub restitution: Uniform,
+    /// Friction coefficient of soles and ground [-].
+    pub friction: Uniform,
+    /// Base CoM offset per axis [m].
+    pub com_offset: Uniform,
+    /// Mass added to the base [kg].
+    pub payload: Uniform,
+    /// Scale of every link's mass [x default].
+    pub link_mass: Uniform,
+    /// Scale of Kp [x default], per joint.
+    pub kp: Uniform,
+    /// Scale of Kd [x default], per joint.
+    pub kd: Uniform,
+    /// Torque offset [N m], per joint.
+    pub actuation_offset: Uniform,
+    /// Scale of the motor torque [x], per joint.
+    pub motor_strength: Uniform,
+    /// Action delay [ms], rounded to physics substeps.
+    pub action_delay_ms: Uniform,
+    /// Scale of the initial joint angles [x default], per joint.
+    pub init_joint_scale: Uniform,
+    /// Offset of the initial joint angles [rad], per joint.
+    pub init_joint_offset: Uniform,
+    /// Random pushes (off by default).
+    pub push: PushConfig,
+}
+
+impl Default for RandomizationConfig {
+    fn default() -> Self {
+        Self {
+            restitution: Uniform::on(0.0, 1.0),
+            friction: Uniform::on(0.1, 1.0),
+            com_offset: Uniform::on(-0.03, 0.03),
+            payload: Uniform::on(-2.0, 5.0),
+            link_mass: Uniform::on(0.8, 1.2),
+            kp: Uniform::on(0.8, 1.25),
+            kd: Uniform::on(0.8, 1.25),
+            actuation_offset: Uniform::on(-0.05, 0.05),
+            motor_strength: Uniform::on(0.8, 1.2),
+            action_delay_ms: Uniform::on(0.0, 100.0),
+            init_joint_scale: Uniform::on(0.85, 1.15),
+            init_joint_offset: Uniform::on(-0.1, 0.1),
+            push: PushConfig::default(),
+        }
+    }
+}
+
+/// What one episode got.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeRandomization {
+    pub physics: PhysicsParams,
+    /// Whether `physics` differs from the shared model (then the env needs its own copy).
+    pub needs_model_copy: bool,
+    pub kp_scale: [f64; NUM_JOINTS],
+    pub kd_scale: [f64; NUM_JOINTS],
+    pub strength: [f64; NUM_JOINTS],
+    pub offset: [f64; NUM_JOINTS],
+    pub delay_substeps: usize,
+    pub init_scale: [f64; NUM_JOINTS],
+    pub init_offset: [f64; NUM_JOINTS],
+}
+
+impl RandomizationConfig {
+    /// Every term off (the nominal robot).
+    pub fn off() -> Self {
+        let mut c = Self::default();
+        for u in c.terms_mut() {
+            u.1.enabled = false;
+        }
+        c
+    }
+
+    fn terms_mut(&mut self) -> [(&'static str, &mut Uniform); 12] {
+        [
+            ("restitution", &mut self.restitution),
+            ("friction", &mut self.friction),
+            ("com_offset", &mut self.com_offset),
+            ("payload", &mut self.payload),
+            ("link_mass", &mut self.link_mass),
+            ("kp", &mut self.kp),
+            ("kd", &mut self.kd),
+            ("actuation_offset", &mut self.actuation_offset),
+            ("motor_strength", &mut self.motor_strength),
+            ("action_delay_ms", &mut self.action_delay_ms),
+            ("init_joint_scale", &mut self.init_joint_scale),
+            ("init_joint_offset", &mut self.init_joint_offset),
+        ]
+    }
+
+    /// The terms by name, for printing and validation.
+    pub fn terms(&self) -> [(&'static str, Uniform); 12] {
+        let mut c = self.clone();
+        c.terms_mut().map(|(n, u)| (n, *u))
+    }
+
+    /// Checks ranges: ordered, finite, and physical where it matters.
+    pub fn validate(&self, max_delay_ms: f64) -> Result<(), EnvError> {
+        for (name, u) in self.terms() {
+            let [lo, hi] = u.range;
+            let field = format!("randomization.{name}.range");
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return Err(EnvError::config(
+                    &field,
+                    format!("{:?}", u.range),
+                    "must be [low, high] with low <= high",
+                ));
+            }
+            let positive = matches!(
+                name,
+                "friction" | "link_mass" | "kp" | "kd" | "motor_strength" | "init_joint_scale"
+            );
+            if positive && lo <= 0.0 {
+                return Err(EnvError::config(
+                    &field,
+                    format!("{:?}", u.range),
+                    "must be > 0",
+                ));
+            }
+            if name == "restitution" && !(lo >= 0.0 && hi <= 1.0) {
+                return Err(EnvError::config(
+                    &field,
+                    format!("{:?}", u.range),
+                    "must lie in [0, 1]",
+                ));
+            }
+            if name == "action_delay_ms" && !(lo >= 0.0 && hi <= max_delay_ms) {
+                return Err(EnvError::config(
+                    &field,
+                    format!("{:?}", u.range),
+                    &format!("must lie in [0, {max_delay_ms}] ms"),
+                ));
+            }
+        }
+        if self.push.enabled && !(self.push.interval > 0.0 && self.push.max_speed >= 0.0) {
+            return Err(EnvError::config(
+                "randomization.push",
+                format!("{:?}", self.push),
+                "interval must be > 0",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Draws one episode's parameters. `friction` is the model's nominal sole friction, `dt` the
+    /// physics step [s].
+    pub fn sample(
+        &self,
+        rng: &mut impl Rng,
+        layout: &Layout,
+        friction: f64,
+        dt: f64,
+    ) -> EpisodeRandomization {
+        let mut physics = PhysicsParams::nominal(layout, friction);
+        physics.friction = self.friction.sample(rng, friction);
+        physics.restitution = self.restitution.sample(rng, 0.0);
+        physics.com_offset = std::array::from_fn(|_| self.com_offset.sample(rng, 0.0));
+        physics.payload = self.payload.sample(rng, 0.0);
+        for s in physics.link_mass_scale.iter_mut().skip(1) {
+            *s = self.link_mass.sample(rng, 1.0);
+        }
+        let needs_model_copy = [
+            self.friction,
+            self.restitution,
+            self.com_offset,
+            self.payload,
+            self.link_mass,
+        ]
+        .iter()
+        .any(|u| u.enabled);
+        let per_joint = |u: &Uniform, nominal: f64, rng: &mut dyn rand::RngCore| {
+            let mut r = rng;
+            std::array::from_fn(|_| u.sample(&mut r, nominal))
+        };
+        EpisodeRandomization {
+            physics,
+            needs_model_copy,
+            kp_scale: per_joint(&self.kp, 1.0, rng),
+            kd_scale: per_joint(&self.kd, 1.0, rng),
+            strength: per_joint(&self.motor_strength, 1.0, rng),
+            offset: per_joint(&self.actuation_offset, 0.0, rng),
+            delay_substeps: (self.action_delay_ms.sample(rng, 0.0) * 1e-3 / dt).round() as usize,
+            init_scale: per_joint(&self.init_joint_scale, 1.0, rng),
+            init_offset: per_joint(&self.init_joint_offset, 0.0, rng),
+        }
+    }
+}

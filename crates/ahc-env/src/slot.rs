@@ -1,0 +1,457 @@
+//! One environment: a simulated robot plus what the task tracks about it (command, actions,
+//! feet, episode clock, randomization, observation history). `VecEnv` steps many slots in
+//! parallel; a slot never touches another's state, so results do not depend on threads.
+
+use std::sync::Arc;
+
+use ahc_sim::math::quat_from_axis_angle;
+use ahc_sim::rng::{Rng as SimRng, stream};
+use ahc_sim::{G1Model, NUM_JOINTS, ResetState, RobotSim, physics};
+use ahc_terrain::Terrain;
+use rand::Rng;
+
+use crate::config::{EnvConfig, SceneKind, TaskKind};
+use crate::context::{FeetState, RobotInfo, StepContext};
+use crate::history::History;
+use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM, PrivilegedInfo, write_privileged, write_proprio};
+use crate::randomization::EpisodeRandomization;
+use crate::term_set::TermSet;
+
+/// Why an episode ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EpisodeEnd {
+    /// Time-out (truncated: bootstrap the value).
+    TimeOut,
+    /// The robot fell (walk) or a termination limit was hit.
+    Failure,
+    /// The simulation diverged and was reset by the simulator.
+    Diverged,
+}
+
+/// A finished episode, for logging.
+#[derive(Clone, Debug)]
+pub struct FinishedEpisode {
+    /// Sum of each term's scaled reward over the episode.
+    pub term_sums: Vec<f64>,
+    /// Sum of each group's reward.
+    pub group_sums: Vec<f64>,
+    pub length: usize,
+    pub end: EpisodeEnd,
+    /// Head height above the terrain at the end [m].
+    pub final_head_height: f64,
+    /// Distance walked from the start [m].
+    pub distance: f64,
+    /// What the simulator reported, for diverged episodes.
+    pub divergence: Option<String>,
+}
+
+/// What the VecEnv shares with every slot (read-only).
+pub struct Shared {
+    pub cfg: EnvConfig,
+    pub g1: G1Model,
+    pub robot: RobotInfo,
+    pub terms: TermSet,
+    pub terrain: Option<Arc<Terrain>>,
+    pub terminate_bodies: Vec<usize>,
+    pub collision_bodies: Vec<usize>,
+    pub seed: u64,
+}
+
+impl Shared {
+    /// Terrain height under (x, y) [m]; 0 on the plane.
+    pub fn ground(&self, x: f64, y: f64) -> f64 {
+        self.terrain
+            .as_ref()
+            .map_or(0.0, |t| f64::from(t.height_at(x as f32, y as f32)))
+    }
+}
+
+pub struct Slot {
+    pub index: usize,
+    pub sim: RobotSim,
+    rng: SimRng,
+    pub command: [f64; 3],
+    command_timer: f64,
+    push_timer: f64,
+    pub action: [f64; NUM_JOINTS],
+    pub last_action: [f64; NUM_JOINTS],
+    pub last_last_action: [f64; NUM_JOINTS],
+    pub feet: FeetState,
+    pub steps: usize,
+    unactuated_steps: usize,
+    pub origin: [f64; 3],
+    start_xy: [f64; 2],
+    pub randomization: Option<EpisodeRandomization>,
+    pub privileged_info: PrivilegedInfo,
+    pub history: History,
+    pub obs: [f32; PROPRIO_DIM],
+    pub privileged: [f32; PRIVILEGED_DIM],
+    /// Scaled reward of each term this step.
+    pub term_values: Vec<f64>,
+    /// Reward of each group this step.
+    pub rewards: Vec<f64>,
+    term_sums: Vec<f64>,
+    group_sums: Vec<f64>,
+    pub terminated: bool,
+    pub truncated: bool,
+    pub finished: Option<FinishedEpisode>,
+    /// Upward force on the base this step [N] (force curriculum).
+    pub lift_force: f64,
+}
+
+impl Slot {
+    pub fn new(index: usize, sh: &Shared, origin: [f64; 3]) -> Self {
+        let nt = sh.terms.len();
+        let ng = sh.terms.groups.len();
+        let mut slot = Self {
+            index,
+            sim: RobotSim::new(&sh.g1, &sh.cfg.sim, origin),
+            rng: stream(sh.seed, index, "env"),
+            command: [0.0; 3],
+            command_timer: 0.0,
+            push_timer: 0.0,
+            action: [0.0; NUM_JOINTS],
+            last_action: [0.0; NUM_JOINTS],
+            last_last_action: [0.0; NUM_JOINTS],
+            feet: FeetState::default(),
+            steps: 0,
+            unactuated_steps: 0,
+            origin,
+            start_xy: [origin[0], origin[1]],
+            randomization: None,
+            privileged_info: PrivilegedInfo {
+                friction: sh.cfg.sim.foot_friction,
+                kp_scale: [1.0; NUM_JOINTS],
+                kd_scale: [1.0; NUM_JOINTS],
+                payload: 0.0,
+                com_shift: [0.0; 3],
+            },
+            history: History::new(sh.cfg.history_len, PROPRIO_DIM),
+            obs: [0.0; PROPRIO_DIM],
+            privileged: [0.0; PRIVILEGED_DIM],
+            term_values: vec![0.0; nt],
+            rewards: vec![0.0; ng],
+            term_sums: vec![0.0; nt],
+            group_sums: vec![0.0; ng],
+            terminated: false,
+            truncated: false,
+            finished: None,
+            lift_force: 0.0,
+        };
+        slot.reset(sh);
+        slot
+    }
+
+    /// Starts a new episode at `self.origin`: new randomization, new start state, fresh history.
+    pub fn reset(&mut self, sh: &Shared) {
+        let cfg = &sh.cfg;
+        let r = cfg.randomization.sample(
+            &mut self.rng,
+            &sh.g1.layout,
+            cfg.sim.foot_friction,
+            cfg.sim.dt,
+        );
+        let (kp, kd) = cfg.sim.gains.per_joint();
+        for i in 0..NUM_JOINTS {
+            self.sim.pd.kp[i] = kp[i] * r.kp_scale[i];
+            self.sim.pd.kd[i] = kd[i] * r.kd_scale[i];
+            self.sim.pd.strength[i] = r.strength[i];
+            self.sim.pd.offset[i] = r.offset[i];
+        }
+        self.sim
+            .set_delay_substeps(r.delay_substeps)
+            .expect("validated delay range");
+        if r.needs_model_copy {
+            let m = physics::apply(&sh.g1.model, &sh.g1.layout, &r.physics)
+                .expect("validated physics ranges");
+            self.sim.set_model(Arc::new(m));
+        }
+        self.privileged_info = PrivilegedInfo {
+            friction: r.physics.friction,
+            kp_scale: r.kp_scale,
+            kd_scale: r.kd_scale,
+            payload: r.physics.payload,
+            com_shift: r.physics.com_offset,
+        };
+
+        let q: [f64; NUM_JOINTS] =
+            std::array::from_fn(|i| sh.robot.default_q[i] * r.init_scale[i] + r.init_offset[i]);
+        let yaw = self
+            .rng
+            .random_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let yaw_q = quat_from_axis_angle([0.0, 0.0, 1.0], yaw);
+        let ground = self.origin[2];
+        let start = match cfg.task {
+            TaskKind::Walk => {
+                let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
+                s.base_pos[2] = ground + cfg.sim.standing_height;
+                s.base_quat = yaw_q;
+                s
+            }
+            TaskKind::Recover => {
+                // Supine: pitched -90 deg about y (chest up); prone: +90 deg (HoST's starts).
+                let prone = self.rng.random::<f64>() < cfg.recover.prone_share;
+                let pitch = if prone {
+                    std::f64::consts::FRAC_PI_2
+                } else {
+                    -std::f64::consts::FRAC_PI_2
+                };
+                let p = quat_from_axis_angle([0.0, 1.0, 0.0], pitch);
+                ResetState {
+                    base_pos: [
+                        self.origin[0],
+                        self.origin[1],
+                        ground + cfg.recover.spawn_height,
+                    ],
+                    base_quat: quat_mul(&yaw_q, &p),
+                    base_vel: [0.0; 6],
+                    q,
+                    qd: [0.0; NUM_JOINTS],
+                }
+            }
+        };
+        self.sim.set_reset_state(start.clone());
+        self.sim.reset(&start);
+        self.randomization = Some(r);
+        self.start_xy = [start.base_pos[0], start.base_pos[1]];
+        self.command = match cfg.task {
+            TaskKind::Walk => cfg.command.sample(&mut self.rng),
+            TaskKind::Recover => [0.0; 3],
+        };
+        self.command_timer = 0.0;
+        self.push_timer = 0.0;
+        self.action = [0.0; NUM_JOINTS];
+        self.last_action = [0.0; NUM_JOINTS];
+        self.last_last_action = [0.0; NUM_JOINTS];
+        self.feet = FeetState::default();
+        self.steps = 0;
+        self.unactuated_steps = match cfg.task {
+            TaskKind::Recover => (cfg.recover.unactuated / cfg.sim.policy_dt()).round() as usize,
+            TaskKind::Walk => 0,
+        };
+        self.sim.set_actuated(self.unactuated_steps == 0);
+        self.term_sums.iter_mut().for_each(|v| *v = 0.0);
+        self.group_sums.iter_mut().for_each(|v| *v = 0.0);
+        self.write_obs(sh);
+        self.history.reset(&self.obs);
+    }
+
+    /// One policy step with `action` (paper order, policy units). Fills rewards, flags and the
+    /// observations; on an episode end the slot is reset and `finished` holds the episode.
+    pub fn step(&mut self, sh: &Shared, action: &[f32]) {
+        let cfg = &sh.cfg;
+        self.finished = None;
+        self.last_last_action = self.last_action;
+        self.last_action = self.action;
+        for i in 0..NUM_JOINTS {
+            self.action[i] = f64::from(action[i]);
+        }
+        self.sim.set_actuated(self.steps >= self.unactuated_steps);
+        self.apply_lift(sh);
+        self.maybe_push(sh);
+        let diverged = self.sim.step(action).is_some();
+        self.steps += 1;
+        let dt = cfg.sim.policy_dt();
+
+        self.update_feet(sh, dt);
+        let s = self.sim.state();
+        let base_ground = sh.ground(s.base_pos[0], s.base_pos[1]);
+        let feet_height =
+            [0, 1].map(|k| s.feet_pos[k][2] - sh.ground(s.feet_pos[k][0], s.feet_pos[k][1]));
+        let collisions = sh
+            .collision_bodies
+            .iter()
+            .filter(|&&b| s.body_contacts[b] > 0)
+            .count() as u32;
+        let ctx = StepContext {
+            s,
+            robot: &sh.robot,
+            action: &self.action,
+            last_action: &self.last_action,
+            last_last_action: &self.last_last_action,
+            command: self.command,
+            feet: &self.feet,
+            base_height: s.base_pos[2] - base_ground,
+            head_height: s.head_height - base_ground,
+            feet_height,
+            collisions,
+            dt,
+        };
+        if diverged {
+            self.term_values.iter_mut().for_each(|v| *v = 0.0);
+            self.rewards.iter_mut().for_each(|v| *v = 0.0);
+        } else {
+            sh.terms
+                .evaluate(&ctx, &mut self.term_values, &mut self.rewards);
+        }
+        for (sum, v) in self.term_sums.iter_mut().zip(&self.term_values) {
+            *sum += v;
+        }
+        for (sum, v) in self.group_sums.iter_mut().zip(&self.rewards) {
+            *sum += v;
+        }
+
+        let failed = !diverged && self.failed(sh, &ctx);
+        let timed_out = self.steps as f64 * dt >= cfg.episode_length() - 1e-9;
+        self.terminated = diverged || failed;
+        self.truncated = timed_out && !self.terminated;
+        let head_height = ctx.head_height;
+
+        if self.terminated || self.truncated {
+            let end = if diverged {
+                EpisodeEnd::Diverged
+            } else if failed {
+                EpisodeEnd::Failure
+            } else {
+                EpisodeEnd::TimeOut
+            };
+            let s = self.sim.state();
+            let distance = ((s.base_pos[0] - self.start_xy[0]).powi(2)
+                + (s.base_pos[1] - self.start_xy[1]).powi(2))
+            .sqrt();
+            self.finished = Some(FinishedEpisode {
+                term_sums: self.term_sums.clone(),
+                group_sums: self.group_sums.clone(),
+                length: self.steps,
+                end,
+                final_head_height: head_height,
+                distance,
+                divergence: self.sim.last_divergence.as_ref().map(|r| r.to_string()),
+            });
+            // The VecEnv may move the origin (curriculum) before calling `reset`.
+            return;
+        }
+        if cfg.task == TaskKind::Walk {
+            self.command_timer += dt;
+            if self.command_timer >= cfg.command.resample_interval {
+                self.command_timer = 0.0;
+                self.command = cfg.command.sample(&mut self.rng);
+            }
+        }
+        self.write_obs(sh);
+        self.history.push(&self.obs);
+    }
+
+    /// Task terminations other than the time-out.
+    fn failed(&self, sh: &Shared, ctx: &StepContext<'_>) -> bool {
+        let s = ctx.s;
+        match sh.cfg.task {
+            TaskKind::Walk => {
+                let w = &sh.cfg.walk;
+                ctx.base_height < w.min_base_height
+                    || s.gravity[2] > w.max_gravity_z
+                    || sh.terminate_bodies.iter().any(|&b| s.body_contacts[b] > 0)
+            }
+            TaskKind::Recover => {
+                let r = &sh.cfg.recover;
+                let v = s.base_lin_vel_world;
+                s.qd.iter().any(|qd| qd.abs() > r.max_joint_speed)
+                    || (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > r.max_base_speed
+            }
+        }
+    }
+
+    /// Contact, first contact and air time of each foot.
+    fn update_feet(&mut self, sh: &Shared, dt: f64) {
+        let s = self.sim.state();
+        for k in 0..2 {
+            let contact = s.feet_force[k][2].abs() > sh.cfg.contact_threshold;
+            let was = self.feet.contact[k];
+            if self.feet.first_contact[k] {
+                // The swing that ended last step is over.
+                self.feet.air_time[k] = 0.0;
+            }
+            self.feet.first_contact[k] = contact && !was;
+            if !contact {
+                self.feet.air_time[k] += dt;
+            } else if !self.feet.first_contact[k] {
+                self.feet.air_time[k] = 0.0;
+            }
+            self.feet.contact[k] = contact;
+        }
+    }
+
+    /// HoST's upward force on the base while it rises (set by the VecEnv's curriculum).
+    fn apply_lift(&mut self, sh: &Shared) {
+        let pelvis = sh.g1.layout.pelvis;
+        let upright = -self.sim.state().gravity[2];
+        let f =
+            if self.lift_force > 0.0 && upright > sh.cfg.recover.force_curriculum.min_uprightness {
+                self.lift_force
+            } else {
+                0.0
+            };
+        self.sim.data_mut().xfrc_applied_mut()[pelvis] = [0.0, 0.0, f, 0.0, 0.0, 0.0];
+    }
+
+    /// Random pushes: a horizontal velocity kick every `push.interval` seconds.
+    fn maybe_push(&mut self, sh: &Shared) {
+        let p = &sh.cfg.randomization.push;
+        if !p.enabled {
+            return;
+        }
+        self.push_timer += sh.cfg.sim.policy_dt();
+        if self.push_timer >= p.interval {
+            self.push_timer = 0.0;
+            let (vx, vy) = (
+                self.rng.random_range(-p.max_speed..=p.max_speed),
+                self.rng.random_range(-p.max_speed..=p.max_speed),
+            );
+            let qvel = self.sim.data_mut().qvel_mut();
+            qvel[0] += vx;
+            qvel[1] += vy;
+        }
+    }
+
+    /// Proprioception (with noise) and privileged observation of the current state.
+    fn write_obs(&mut self, sh: &Shared) {
+        let cfg = &sh.cfg;
+        let mut unit = [0.0; PROPRIO_DIM];
+        if cfg.obs_noise.enabled {
+            for u in unit.iter_mut() {
+                *u = self.rng.random_range(-1.0..=1.0);
+            }
+        }
+        let s = self.sim.state();
+        write_proprio(
+            s,
+            &self.command,
+            &self.action,
+            &sh.robot.default_q,
+            &cfg.obs_scales,
+            &cfg.obs_noise,
+            &unit,
+            &mut self.obs,
+        );
+        let base_height = s.base_pos[2] - sh.ground(s.base_pos[0], s.base_pos[1]);
+        write_privileged(
+            s,
+            &self.privileged_info,
+            base_height,
+            self.feet.contact,
+            &cfg.obs_scales,
+            &mut self.privileged,
+        );
+    }
+
+    /// Where the episode's robot stands now relative to its start [m].
+    pub fn distance_from_start(&self) -> f64 {
+        let p = self.sim.state().base_pos;
+        ((p[0] - self.start_xy[0]).powi(2) + (p[1] - self.start_xy[1]).powi(2)).sqrt()
+    }
+
+    /// Whether the scene is the terrain grid.
+    pub fn on_grid(sh: &Shared) -> bool {
+        sh.cfg.scene == SceneKind::Grid
+    }
+}
+
+/// Hamilton product a * b of (w, x, y, z) quaternions.
+pub fn quat_mul(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}

@@ -1,0 +1,394 @@
+//! The vectorized environment the RL code programs against.
+//!
+//! # Shapes (row-major, f32)
+//! - `obs`: `[num_envs, 69]` proprioception (see `obs.rs`), after auto-reset.
+//! - `history`: `[num_envs, history_len, 69]`, oldest first, the last entry equal to `obs`.
+//! - `privileged`: `[num_envs, 51]`.
+//! - `rewards`: `[num_envs, num_groups]`, one column per reward group (walk: 1; recover: task,
+//!   style, regularization, post-task).
+//! - `terminated`, `truncated`: `[num_envs]`, kept apart: time-outs are truncations (bootstrap
+//!   the value), falls, limit violations and divergences are terminations (do not).
+//!
+//! Envs that end an episode are reset inside `step`; the observations returned are the new
+//! episode's first ones (rsl_rl's convention: the value at a time-out is bootstrapped from the
+//! next observation). Finished episodes are summarized by [`VecEnv::drain_episodes`].
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use ahc_sim::{Ground, NUM_JOINTS, build_g1};
+use ahc_terrain::{LevelMove, TerrainCurriculum, build_grid, legged_gym_move};
+use rayon::prelude::*;
+
+use crate::config::{EnvConfig, SceneKind, TaskKind};
+use crate::context::RobotInfo;
+use crate::error::EnvError;
+use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
+use crate::slot::{EpisodeEnd, FinishedEpisode, Shared, Slot};
+use crate::term_set::TermSet;
+
+/// Means over the episodes that finished since the last drain.
+#[derive(Clone, Debug, Default)]
+pub struct EpisodeStats {
+    pub count: usize,
+    /// Mean episode sum of each term, by term name.
+    pub term_means: BTreeMap<String, f64>,
+    /// Mean episode sum of each group, by group name.
+    pub group_means: BTreeMap<String, f64>,
+    pub mean_length: f64,
+    pub time_outs: usize,
+    pub failures: usize,
+    pub divergences: usize,
+    pub mean_final_head_height: f64,
+    pub mean_distance: f64,
+    /// What the simulator reported for the diverged episodes (each env was reset).
+    pub divergence_reasons: Vec<String>,
+}
+
+/// N environments of one task.
+pub struct VecEnv {
+    shared: Shared,
+    slots: Vec<Slot>,
+    pool: Option<rayon::ThreadPool>,
+    curriculum: Option<TerrainCurriculum>,
+    pub obs: Vec<f32>,
+    pub history: Vec<f32>,
+    pub privileged: Vec<f32>,
+    pub rewards: Vec<f32>,
+    pub terminated: Vec<bool>,
+    pub truncated: Vec<bool>,
+    finished: Vec<FinishedEpisode>,
+    lift_force: f64,
+    steps: u64,
+}
+
+impl VecEnv {
+    /// Builds `num_envs` envs of `cfg.task`, stepped by `threads` threads (0 = one per core).
+    pub fn new(
+        cfg: EnvConfig,
+        num_envs: usize,
+        threads: usize,
+        seed: u64,
+    ) -> Result<Self, EnvError> {
+        cfg.validate()?;
+        if num_envs == 0 {
+            return Err(EnvError::Argument("num_envs must be >= 1".into()));
+        }
+        let terms = TermSet::build(&cfg)?;
+        let (g1, terrain, curriculum) = match cfg.scene {
+            SceneKind::Plane => (build_g1(&cfg.sim, Ground::Plane)?, None, None),
+            SceneKind::Grid => {
+                let t = build_grid(&cfg.terrain, seed)?;
+                let g1 = build_g1(&cfg.sim, Ground::Terrain(&t.field))?;
+                let cur = TerrainCurriculum::new(
+                    num_envs,
+                    t.levels,
+                    t.columns,
+                    4.min(t.levels - 1),
+                    seed,
+                )?;
+                (g1, Some(Arc::new(t)), Some(cur))
+            }
+        };
+        let body = |name: &String| {
+            g1.layout.body(name).ok_or_else(|| {
+                EnvError::config("walk body list", name, "is not a body of the 20-DoF G1")
+            })
+        };
+        let terminate_bodies = cfg
+            .walk
+            .terminate_contacts
+            .iter()
+            .map(body)
+            .collect::<Result<_, _>>()?;
+        let collision_bodies = cfg
+            .walk
+            .collision_bodies
+            .iter()
+            .map(body)
+            .collect::<Result<_, _>>()?;
+        let robot = RobotInfo::new(
+            cfg.sim.default_q(),
+            g1.layout.range,
+            cfg.soft_limit_factor,
+            g1.layout.mass,
+        );
+        let lift_force = if cfg.task == TaskKind::Recover && cfg.recover.force_curriculum.enabled {
+            cfg.recover.force_curriculum.initial_share * g1.layout.mass * 9.81
+        } else {
+            0.0
+        };
+        let history_len = cfg.history_len;
+        let ng = terms.groups.len();
+        let shared = Shared {
+            cfg,
+            g1,
+            robot,
+            terms,
+            terrain,
+            terminate_bodies,
+            collision_bodies,
+            seed,
+        };
+        let pool = match if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        } {
+            1 => None,
+            n => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .thread_name(|i| format!("ahc-env-{i}"))
+                    .build()
+                    .map_err(|e| EnvError::Argument(format!("cannot start {n} threads: {e}")))?,
+            ),
+        };
+        let origin = |i: usize| -> [f64; 3] {
+            match (&curriculum, &shared.terrain) {
+                (Some(c), Some(t)) => t.env_origin(c.level(i), c.column(i)).map(f64::from),
+                _ => [0.0; 3],
+            }
+        };
+        let make = |i: usize| Slot::new(i, &shared, origin(i));
+        let slots = match &pool {
+            Some(p) => p.install(|| (0..num_envs).into_par_iter().map(make).collect()),
+            None => (0..num_envs).map(make).collect(),
+        };
+        let mut env = Self {
+            shared,
+            slots,
+            pool,
+            curriculum,
+            obs: vec![0.0; num_envs * PROPRIO_DIM],
+            history: vec![0.0; num_envs * history_len * PROPRIO_DIM],
+            privileged: vec![0.0; num_envs * PRIVILEGED_DIM],
+            rewards: vec![0.0; num_envs * ng],
+            terminated: vec![false; num_envs],
+            truncated: vec![false; num_envs],
+            finished: Vec::new(),
+            lift_force,
+            steps: 0,
+        };
+        env.gather();
+        Ok(env)
+    }
+
+    pub fn num_envs(&self) -> usize {
+        self.slots.len()
+    }
+
+    pub fn config(&self) -> &EnvConfig {
+        &self.shared.cfg
+    }
+
+    pub fn obs_dim(&self) -> usize {
+        PROPRIO_DIM
+    }
+
+    pub fn privileged_dim(&self) -> usize {
+        PRIVILEGED_DIM
+    }
+
+    pub fn history_len(&self) -> usize {
+        self.shared.cfg.history_len
+    }
+
+    pub fn num_groups(&self) -> usize {
+        self.shared.terms.groups.len()
+    }
+
+    pub fn group_names(&self) -> Vec<&'static str> {
+        self.shared.terms.groups.iter().map(|g| g.name()).collect()
+    }
+
+    /// Active terms: (name, scale, group name).
+    pub fn terms(&self) -> Vec<(&'static str, f64, &'static str)> {
+        self.shared
+            .terms
+            .entries
+            .iter()
+            .map(|e| (e.term.name(), e.scale, e.group.name()))
+            .collect()
+    }
+
+    /// Policy steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The slots, read-only (tests, evaluation).
+    pub fn slots(&self) -> &[Slot] {
+        &self.slots
+    }
+
+    /// Current upward force of the force curriculum [N].
+    pub fn lift_force(&self) -> f64 {
+        self.lift_force
+    }
+
+    /// Mean terrain level (grid scene).
+    pub fn mean_level(&self) -> Option<f32> {
+        self.curriculum.as_ref().map(|c| c.mean_level())
+    }
+
+    /// One policy step of every env; `actions` is `[num_envs, 20]`.
+    pub fn step(&mut self, actions: &[f32]) -> Result<(), EnvError> {
+        let n = self.slots.len();
+        if actions.len() != n * NUM_JOINTS {
+            return Err(EnvError::Argument(format!(
+                "actions has {} values, expected num_envs * 20 = {}",
+                actions.len(),
+                n * NUM_JOINTS
+            )));
+        }
+        let lift = self.lift_force;
+        let sh = &self.shared;
+        let step = |s: &mut Slot| {
+            s.lift_force = lift;
+            s.step(
+                sh,
+                &actions[s.index * NUM_JOINTS..(s.index + 1) * NUM_JOINTS],
+            );
+        };
+        match &self.pool {
+            Some(p) => p.install(|| self.slots.par_iter_mut().for_each(step)),
+            None => self.slots.iter_mut().for_each(step),
+        }
+        self.steps += 1;
+        self.reset_finished();
+        self.gather();
+        Ok(())
+    }
+
+    /// Resets every env (new episodes).
+    pub fn reset_all(&mut self) {
+        let sh = &self.shared;
+        match &self.pool {
+            Some(p) => p.install(|| self.slots.par_iter_mut().for_each(|s| s.reset(sh))),
+            None => self.slots.iter_mut().for_each(|s| s.reset(sh)),
+        }
+        self.gather();
+    }
+
+    /// Curriculum moves, force-curriculum update and resets of the envs whose episode ended.
+    fn reset_finished(&mut self) {
+        let done: Vec<usize> = self
+            .slots
+            .iter()
+            .filter(|s| s.finished.is_some())
+            .map(|s| s.index)
+            .collect();
+        if done.is_empty() {
+            return;
+        }
+        let cfg = &self.shared.cfg;
+        if let (Some(cur), Some(t)) = (&mut self.curriculum, &self.shared.terrain) {
+            for &i in &done {
+                let ep = self.slots[i].finished.as_ref().expect("done");
+                let mv = match cfg.task {
+                    TaskKind::Walk => {
+                        let c = self.slots[i].command;
+                        let commanded =
+                            (c[0] * c[0] + c[1] * c[1]).sqrt() * cfg.walk.episode_length;
+                        legged_gym_move(
+                            ep.distance as f32,
+                            cfg.terrain.patch_size,
+                            commanded as f32,
+                        )
+                    }
+                    TaskKind::Recover => {
+                        if ep.end == EpisodeEnd::TimeOut && ep.final_head_height > 1.0 {
+                            LevelMove::Up
+                        } else {
+                            LevelMove::Down
+                        }
+                    }
+                };
+                cur.apply(i, mv);
+                self.slots[i].origin = t.env_origin(cur.level(i), cur.column(i)).map(f64::from);
+            }
+        }
+        let fc = &cfg.recover.force_curriculum;
+        if self.lift_force > 0.0 {
+            let mean_head = done
+                .iter()
+                .map(|&i| {
+                    self.slots[i]
+                        .finished
+                        .as_ref()
+                        .expect("done")
+                        .final_head_height
+                })
+                .sum::<f64>()
+                / done.len() as f64;
+            if mean_head > fc.head_height {
+                self.lift_force = (self.lift_force - fc.step).max(0.0);
+            }
+        }
+        for &i in &done {
+            let ep = self.slots[i].finished.clone().expect("done");
+            self.finished.push(ep);
+        }
+        let sh = &self.shared;
+        let reset = |s: &mut Slot| {
+            if s.finished.is_some() {
+                s.reset(sh);
+            }
+        };
+        match &self.pool {
+            Some(p) => p.install(|| self.slots.par_iter_mut().for_each(reset)),
+            None => self.slots.iter_mut().for_each(reset),
+        }
+    }
+
+    /// Copies each slot's outputs into the contiguous buffers.
+    fn gather(&mut self) {
+        let (h, ng) = (self.shared.cfg.history_len, self.shared.terms.groups.len());
+        for (i, s) in self.slots.iter().enumerate() {
+            self.obs[i * PROPRIO_DIM..(i + 1) * PROPRIO_DIM].copy_from_slice(&s.obs);
+            s.history
+                .write(&mut self.history[i * h * PROPRIO_DIM..(i + 1) * h * PROPRIO_DIM]);
+            self.privileged[i * PRIVILEGED_DIM..(i + 1) * PRIVILEGED_DIM]
+                .copy_from_slice(&s.privileged);
+            for g in 0..ng {
+                self.rewards[i * ng + g] = s.rewards[g] as f32;
+            }
+            self.terminated[i] = s.terminated;
+            self.truncated[i] = s.truncated;
+        }
+    }
+
+    /// Summary of the episodes finished since the last call.
+    pub fn drain_episodes(&mut self) -> EpisodeStats {
+        let eps = std::mem::take(&mut self.finished);
+        let mut st = EpisodeStats {
+            count: eps.len(),
+            ..EpisodeStats::default()
+        };
+        if eps.is_empty() {
+            return st;
+        }
+        let n = eps.len() as f64;
+        for (k, e) in self.shared.terms.entries.iter().enumerate() {
+            st.term_means.insert(
+                e.term.name().to_string(),
+                eps.iter().map(|ep| ep.term_sums[k]).sum::<f64>() / n,
+            );
+        }
+        for (g, grp) in self.shared.terms.groups.iter().enumerate() {
+            st.group_means.insert(
+                grp.name().to_string(),
+                eps.iter().map(|ep| ep.group_sums[g]).sum::<f64>() / n,
+            );
+        }
+        st.mean_length = eps.iter().map(|e| e.length as f64).sum::<f64>() / n;
+        st.time_outs = eps.iter().filter(|e| e.end == EpisodeEnd::TimeOut).count();
+        st.failures = eps.iter().filter(|e| e.end == EpisodeEnd::Failure).count();
+        st.divergences = eps.iter().filter(|e| e.end == EpisodeEnd::Diverged).count();
+        st.mean_final_head_height = eps.iter().map(|e| e.final_head_height).sum::<f64>() / n;
+        st.mean_distance = eps.iter().map(|e| e.distance).sum::<f64>() / n;
+        st.divergence_reasons = eps.iter().filter_map(|e| e.divergence.clone()).collect();
+        st
+    }
+}

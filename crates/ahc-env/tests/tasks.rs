@@ -1,0 +1,234 @@
+//! Both tasks end to end on the real simulator (issue 3): random-action rollouts give finite,
+//! well-shaped outputs with resets and fresh histories; the recovery start lies supine or prone
+//! and is limp for its unactuated period; randomization stays in range; bad configs are named.
+
+use ahc_env::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
+use ahc_env::{EnvConfig, TaskKind, VecEnv};
+use ahc_sim::rng::stream;
+use rand::Rng;
+
+fn rollout(cfg: EnvConfig, envs: usize, steps: usize) -> (VecEnv, usize) {
+    let mut env = VecEnv::new(cfg, envs, 2, 7).unwrap();
+    let mut rng = stream(7, 0, "test-actions");
+    let mut resets = 0;
+    let h = env.history_len();
+    for _ in 0..steps {
+        let actions: Vec<f32> = (0..envs * 20)
+            .map(|_| rng.random_range(-1.0f32..=1.0))
+            .collect();
+        env.step(&actions).unwrap();
+        assert_eq!(env.obs.len(), envs * PROPRIO_DIM);
+        assert_eq!(env.history.len(), envs * h * PROPRIO_DIM);
+        assert_eq!(env.privileged.len(), envs * PRIVILEGED_DIM);
+        assert_eq!(env.rewards.len(), envs * env.num_groups());
+        assert!(
+            env.obs
+                .iter()
+                .chain(&env.privileged)
+                .chain(&env.rewards)
+                .all(|v| v.is_finite())
+        );
+        for i in 0..envs {
+            let hist = &env.history[i * h * PROPRIO_DIM..(i + 1) * h * PROPRIO_DIM];
+            let obs = &env.obs[i * PROPRIO_DIM..(i + 1) * PROPRIO_DIM];
+            assert_eq!(
+                &hist[(h - 1) * PROPRIO_DIM..],
+                obs,
+                "the newest history entry is the observation"
+            );
+            if env.terminated[i] || env.truncated[i] {
+                resets += 1;
+                assert!(
+                    !(env.terminated[i] && env.truncated[i]),
+                    "terminated and truncated are exclusive"
+                );
+                // A reset env's history holds only its first observation.
+                for k in 0..h {
+                    assert_eq!(
+                        &hist[k * PROPRIO_DIM..(k + 1) * PROPRIO_DIM],
+                        obs,
+                        "env {i} history slot {k} after reset"
+                    );
+                }
+            }
+        }
+    }
+    (env, resets)
+}
+
+#[test]
+fn walk_random_actions_1000_steps() {
+    let (mut env, resets) = rollout(EnvConfig::walk(), 6, 1000);
+    assert_eq!(env.num_groups(), 1);
+    // Random actions cannot keep the robot up: every env falls more than once in 20 s.
+    assert!(resets >= 12, "{resets} resets");
+    let st = env.drain_episodes();
+    assert_eq!(st.count, resets);
+    assert!(st.failures > 0 && st.divergences == 0, "{st:?}");
+    assert!(st.term_means.values().all(|v| v.is_finite()));
+}
+
+#[test]
+fn recover_random_actions_1000_steps() {
+    let (mut env, resets) = rollout(EnvConfig::recover(), 6, 1000);
+    assert_eq!(
+        env.group_names(),
+        ["task", "style", "regularization", "post_task"]
+    );
+    // 1000 steps = 20 s: every env times out at 10 s at least once.
+    assert!(resets >= 6, "{resets} resets");
+    let st = env.drain_episodes();
+    assert!(st.time_outs > 0, "{st:?}");
+}
+
+#[test]
+fn recovery_starts_supine_or_prone_and_limp() {
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    let mut env = VecEnv::new(cfg, 16, 1, 3).unwrap();
+    let mut supine = 0;
+    for s in env.slots() {
+        let g = s.sim.state().gravity;
+        // Supine: gravity along -x of the base frame; prone: +x (whatever the yaw).
+        assert!(
+            (g[0].abs() - 1.0).abs() < 1e-9 && g[1].abs() < 1e-9,
+            "{g:?}"
+        );
+        supine += usize::from(g[0] < 0.0);
+    }
+    assert!(
+        (2..=14).contains(&supine),
+        "both postures drawn: {supine} supine of 16"
+    );
+    let unactuated = (0.6f64 / 0.02).round() as usize; // 0.6 s at 50 Hz = 30 steps
+    let actions = vec![0.5f32; 16 * 20];
+    for step in 0..unactuated + 2 {
+        env.step(&actions).unwrap();
+        let any_torque = env
+            .slots()
+            .iter()
+            .any(|s| s.sim.state().tau.iter().any(|t| *t != 0.0));
+        if step + 1 < unactuated {
+            assert!(
+                !any_torque,
+                "no torque during the unactuated period (step {step})"
+            );
+        }
+        if step >= unactuated {
+            assert!(any_torque, "torque once actuated (step {step})");
+        }
+    }
+}
+
+#[test]
+fn randomization_stays_in_range_for_many_seeds() {
+    let cfg = EnvConfig::walk();
+    let g1 = ahc_sim::build_g1(&cfg.sim, ahc_sim::Ground::Plane).unwrap();
+    let r = &cfg.randomization;
+    let within = |x: f64, u: &ahc_env::randomization::Uniform| x >= u.range[0] && x <= u.range[1];
+    for seed in 0..200 {
+        let mut rng = stream(seed, 0, "randomization");
+        let e = r.sample(&mut rng, &g1.layout, 0.6, cfg.sim.dt);
+        assert!(
+            within(e.physics.friction, &r.friction)
+                && within(e.physics.restitution, &r.restitution)
+        );
+        assert!(within(e.physics.payload, &r.payload));
+        assert!(
+            e.physics
+                .com_offset
+                .iter()
+                .all(|c| within(*c, &r.com_offset))
+        );
+        assert!(
+            e.physics.link_mass_scale[1..]
+                .iter()
+                .all(|s| within(*s, &r.link_mass))
+        );
+        for i in 0..20 {
+            assert!(within(e.kp_scale[i], &r.kp) && within(e.kd_scale[i], &r.kd));
+            assert!(
+                within(e.strength[i], &r.motor_strength)
+                    && within(e.offset[i], &r.actuation_offset)
+            );
+            assert!(
+                within(e.init_scale[i], &r.init_joint_scale)
+                    && within(e.init_offset[i], &r.init_joint_offset)
+            );
+        }
+        // 0-100 ms at dt 5 ms: 0..=20 substeps.
+        assert!(e.delay_substeps <= 20);
+    }
+}
+
+#[test]
+fn a_fixed_delay_lands_in_the_simulator() {
+    let mut cfg = EnvConfig::walk();
+    cfg.randomization.action_delay_ms.range = [40.0, 40.0];
+    let env = VecEnv::new(cfg, 2, 1, 0).unwrap();
+    // 40 ms / 5 ms = 8 substeps.
+    assert!(
+        env.slots()
+            .iter()
+            .all(|s| s.randomization.as_ref().unwrap().delay_substeps == 8)
+    );
+}
+
+#[test]
+fn config_errors_name_the_problem() {
+    let mut cfg = EnvConfig::walk();
+    cfg.walk.scales.insert("track_lin_velocity".into(), 1.0);
+    let err = VecEnv::new(cfg, 1, 1, 0).err().unwrap().to_string();
+    assert!(
+        err.contains("track_lin_velocity")
+            && err.contains("walk.scales")
+            && err.contains("track_lin_vel"),
+        "{err}"
+    );
+
+    let mut cfg = EnvConfig::walk();
+    cfg.randomization.friction.range = [0.5, 0.1];
+    let err = VecEnv::new(cfg, 1, 1, 0).err().unwrap().to_string();
+    assert!(err.contains("randomization.friction.range"), "{err}");
+
+    let mut cfg = EnvConfig::walk();
+    cfg.randomization.kp.range = [-1.0, 1.0];
+    assert!(
+        cfg.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("randomization.kp.range")
+    );
+
+    let err = toml::from_str::<EnvConfig>("history_len = \"ten\"")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("history_len"), "{err}");
+    let err = toml::from_str::<EnvConfig>("[walk]\nepisode_lenght = 3.0")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("episode_lenght"), "{err}");
+}
+
+#[test]
+fn same_seed_same_rollout_any_thread_count() {
+    let run = |threads: usize| {
+        let mut env = VecEnv::new(EnvConfig::walk(), 4, threads, 11).unwrap();
+        let mut rng = stream(11, 0, "actions");
+        for _ in 0..60 {
+            let a: Vec<f32> = (0..80).map(|_| rng.random_range(-1.0f32..=1.0)).collect();
+            env.step(&a).unwrap();
+        }
+        (env.obs.clone(), env.rewards.clone())
+    };
+    assert_eq!(run(1), run(2));
+}
+
+#[test]
+fn task_kinds_select_their_presets() {
+    assert_eq!(
+        EnvConfig::for_task(TaskKind::Recover).episode_length(),
+        10.0
+    );
+    assert_eq!(EnvConfig::for_task(TaskKind::Walk).episode_length(), 20.0);
+}
