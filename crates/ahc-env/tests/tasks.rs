@@ -232,3 +232,91 @@ fn task_kinds_select_their_presets() {
     );
     assert_eq!(EnvConfig::for_task(TaskKind::Walk).episode_length(), 20.0);
 }
+
+#[test]
+fn force_curriculum_lifts_only_rising_robots_and_decays() {
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.unactuated = 0.0;
+    let env = VecEnv::new(cfg.clone(), 2, 1, 0).unwrap();
+    let mass: f64 = env.slots()[0].sim.model().body_mass().iter().sum();
+    // 60 % of the weight: 0.6 * 33.34 kg * 9.81 m/s^2 = 196 N.
+    assert!((env.lift_force() - 0.6 * mass * 9.81).abs() < 1e-9);
+    let mut env = VecEnv::new(cfg.clone(), 2, 1, 0).unwrap();
+    env.step(&[0.0; 40]).unwrap();
+    let pelvis = 1;
+    for s in env.slots() {
+        // Lying (uprightness ~0 < 0.5): no lift.
+        assert_eq!(s.sim.data().xfrc_applied()[pelvis][2], 0.0);
+    }
+    // Always lift, short episodes, and a head-height threshold every reset passes: each round of
+    // resets lowers the force by 20 N.
+    cfg.recover.force_curriculum.min_uprightness = -2.0;
+    cfg.recover.force_curriculum.head_height = -10.0;
+    cfg.recover.episode_length = 0.1;
+    let mut env = VecEnv::new(cfg, 2, 1, 0).unwrap();
+    let f0 = env.lift_force();
+    env.step(&[0.0; 40]).unwrap();
+    assert_eq!(env.slots()[0].sim.data().xfrc_applied()[pelvis][2], f0);
+    for _ in 0..4 {
+        env.step(&[0.0; 40]).unwrap();
+    }
+    assert!(
+        env.truncated.iter().all(|t| *t),
+        "0.1 s = 5 steps: time-out"
+    );
+    assert!(
+        (env.lift_force() - (f0 - 20.0)).abs() < 1e-9,
+        "{} vs {}",
+        env.lift_force(),
+        f0 - 20.0
+    );
+}
+
+#[test]
+fn pushes_kick_the_base() {
+    let mut base = EnvConfig::walk();
+    base.randomization = ahc_env::randomization::RandomizationConfig::off();
+    base.obs_noise.enabled = false;
+    let mut pushed = base.clone();
+    pushed.randomization.push.enabled = true;
+    pushed.randomization.push.interval = 0.02;
+    pushed.randomization.push.max_speed = 1.0;
+    let speed = |cfg: EnvConfig| {
+        let mut env = VecEnv::new(cfg, 1, 1, 5).unwrap();
+        env.step(&[0.0; 20]).unwrap();
+        let v = env.slots()[0].sim.state().base_lin_vel_world;
+        (v[0] * v[0] + v[1] * v[1]).sqrt()
+    };
+    let (calm, kicked) = (speed(base), speed(pushed));
+    assert!(
+        calm < 0.05 && kicked > 0.05,
+        "calm {calm} m/s, pushed {kicked} m/s"
+    );
+}
+
+#[test]
+fn grid_scene_places_envs_on_the_terrain_and_moves_levels() {
+    let mut cfg = EnvConfig::walk();
+    cfg.scene = ahc_env::SceneKind::Grid;
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.walk.episode_length = 0.2;
+    let mut env = VecEnv::new(cfg, 4, 2, 9).unwrap();
+    for s in env.slots() {
+        let start = s.sim.reset_state().base_pos;
+        assert!(
+            (start[2] - s.origin[2] - 0.76).abs() < 1e-9,
+            "standing 0.76 m above its patch origin"
+        );
+    }
+    let before: Vec<[f64; 3]> = env.slots().iter().map(|s| s.origin).collect();
+    for _ in 0..10 {
+        env.step(&[0.0; 80]).unwrap();
+    }
+    // After two 0.2 s episodes the robots covered well under half their commanded distance or
+    // stood still: the curriculum moved them (down, or to a random level past the top).
+    let after: Vec<[f64; 3]> = env.slots().iter().map(|s| s.origin).collect();
+    assert!(env.mean_level().is_some());
+    assert_ne!(before, after, "origins moved with the curriculum");
+}

@@ -4,7 +4,13 @@
 use mujoco_rs::prelude::*;
 
 fn to_stderr(message: &MjLogMessage) {
-    eprintln!("mujoco: {:?}: {}", message.level(), message.subject());
+    // Info and debug messages (compile times and the like) are noise on a terminal.
+    if matches!(
+        message.level(),
+        MjtLogLevel::mjLOG_WARNING | MjtLogLevel::mjLOG_ERROR
+    ) {
+        eprintln!("mujoco: {:?}: {}", message.level(), message.subject());
+    }
 }
 
 /// Routes MuJoCo's log to stderr.

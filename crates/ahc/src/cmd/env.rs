@@ -92,9 +92,9 @@ pub fn run(a: Args) -> Result<()> {
         terms.len(),
         env.group_names().join(", ")
     );
-    println!("  {:<28} {:>10}  group", "term", "scale");
+    println!("  {:<30} {:>10}  group", "term", "scale");
     for (name, scale, group) in &terms {
-        println!("  {name:<28} {scale:>10.3e}  {group}");
+        println!("  {name:<30} {scale:>10.3e}  {group}");
     }
     println!("\nrandomization (resampled every episode):");
     for (name, u) in env.config().randomization.terms() {
@@ -152,12 +152,12 @@ pub fn run(a: Args) -> Result<()> {
     for r in ep.divergence_reasons.iter().take(5) {
         println!("  diverged: {r}");
     }
-    println!("  {:<28} {:>12}", "mean per step", "value");
+    println!("  {:<30} {:>12}", "mean per step", "value");
     for ((name, _, _), s) in terms.iter().zip(&sums) {
-        println!("  {name:<28} {:>12.4e}", s / term_count as f64);
+        println!("  {name:<30} {:>12.4e}", s / term_count as f64);
     }
     for (g, s) in env.group_names().iter().zip(&group_sums) {
-        println!("  group {g:<22} {:>12.4e}", s / term_count as f64);
+        println!("  group {g:<24} {:>12.4e}", s / term_count as f64);
     }
     Ok(())
 }
