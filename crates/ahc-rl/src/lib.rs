@@ -1,0 +1,13 @@
+//! ahc-rl: the learning algorithms of AHC that are plain arithmetic over rollouts and gradient
+//! vectors (no neural-network library inside, so each is tested against hand-worked numbers).
+//!
+//! - [`storage`]: the rollout buffer of one PPO iteration, `[T, N, ...]`.
+//! - [`gae`]: generalized advantage estimation per reward group, time-outs bootstrapped.
+//! - [`advantage`]: the multi-critic advantage `A = sum_i w_i (A_i - mean_i) / std_i`.
+//! - [`pcgrad`]: gradient surgery between the walk and recovery gradients (Yu et al. 2020; the
+//!   paper's one-sided random variant and the symmetric one).
+
+pub mod advantage;
+pub mod gae;
+pub mod pcgrad;
+pub mod storage;
