@@ -1,0 +1,129 @@
+//! The G1 tasks as a [`VecEnvironment`] for the stage-1 teachers: the actor sees the 10-step
+//! proprioception history, the current proprioception and the privileged observation; the
+//! critics see the proprioception and the privileged observation.
+//!
+//! # Shapes
+//! - actor obs: `[N, H*69 + 69 + 51]` = history (oldest first) ++ proprioception ++ privileged
+//! - critic obs: `[N, 69 + 51]`
+
+use ahc_env::VecEnv;
+
+use crate::env::VecEnvironment;
+
+/// A `VecEnv` seen by a privileged teacher.
+pub struct TeacherEnv {
+    pub env: VecEnv,
+    actor_obs: Vec<f32>,
+    critic_obs: Vec<f32>,
+}
+
+impl TeacherEnv {
+    pub fn new(env: VecEnv) -> Self {
+        let n = env.num_envs();
+        let (h, d, p) = (env.history_len(), env.obs_dim(), env.privileged_dim());
+        let mut s = Self {
+            env,
+            actor_obs: vec![0.0; n * (h * d + d + p)],
+            critic_obs: vec![0.0; n * (d + p)],
+        };
+        s.gather();
+        s
+    }
+
+    /// Length of the history part of the actor observation.
+    pub fn history_dim(&self) -> usize {
+        self.env.history_len() * self.env.obs_dim()
+    }
+
+    fn gather(&mut self) {
+        let n = self.env.num_envs();
+        let (h, d, p) = (
+            self.env.history_len(),
+            self.env.obs_dim(),
+            self.env.privileged_dim(),
+        );
+        let (a, c) = (h * d + d + p, d + p);
+        for i in 0..n {
+            let hist = &self.env.history[i * h * d..(i + 1) * h * d];
+            let obs = &self.env.obs[i * d..(i + 1) * d];
+            let pr = &self.env.privileged[i * p..(i + 1) * p];
+            let row = &mut self.actor_obs[i * a..(i + 1) * a];
+            row[..h * d].copy_from_slice(hist);
+            row[h * d..h * d + d].copy_from_slice(obs);
+            row[h * d + d..].copy_from_slice(pr);
+            let crow = &mut self.critic_obs[i * c..(i + 1) * c];
+            crow[..d].copy_from_slice(obs);
+            crow[d..].copy_from_slice(pr);
+        }
+    }
+}
+
+impl VecEnvironment for TeacherEnv {
+    fn num_envs(&self) -> usize {
+        self.env.num_envs()
+    }
+    fn actor_obs_dim(&self) -> usize {
+        self.history_dim() + self.env.obs_dim() + self.env.privileged_dim()
+    }
+    fn critic_obs_dim(&self) -> usize {
+        self.env.obs_dim() + self.env.privileged_dim()
+    }
+    fn action_dim(&self) -> usize {
+        ahc_sim::NUM_JOINTS
+    }
+    fn group_names(&self) -> Vec<String> {
+        self.env
+            .group_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    }
+    fn reset(&mut self) {
+        self.env.reset_all();
+        self.gather();
+    }
+    fn step(&mut self, actions: &[f32]) -> Result<(), String> {
+        self.env.step(actions).map_err(|e| e.to_string())?;
+        self.gather();
+        Ok(())
+    }
+    fn actor_obs(&self) -> &[f32] {
+        &self.actor_obs
+    }
+    fn critic_obs(&self) -> &[f32] {
+        &self.critic_obs
+    }
+    fn rewards(&self) -> &[f32] {
+        &self.env.rewards
+    }
+    fn terminated(&self) -> &[bool] {
+        &self.env.terminated
+    }
+    fn truncated(&self) -> &[bool] {
+        &self.env.truncated
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ahc_env::EnvConfig;
+
+    #[test]
+    fn layout_of_actor_and_critic_observations() {
+        let env = VecEnv::new(EnvConfig::recover(), 2, 1, 0).unwrap();
+        let t = TeacherEnv::new(env);
+        assert_eq!(t.actor_obs_dim(), 10 * 69 + 69 + 51);
+        assert_eq!(t.critic_obs_dim(), 69 + 51);
+        assert_eq!(
+            t.group_names(),
+            ["task", "style", "regularization", "post_task"]
+        );
+        let a = t.actor_obs_dim();
+        // Env 1's current proprioception sits right after its history, and equals the env's obs.
+        let row = &t.actor_obs()[a..2 * a];
+        assert_eq!(&row[690..759], &t.env.obs[69..138]);
+        assert_eq!(&row[759..], &t.env.privileged[51..102]);
+        assert_eq!(&t.critic_obs()[120..189], &t.env.obs[69..138]);
+    }
+}
