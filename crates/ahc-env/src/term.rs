@@ -74,3 +74,19 @@ impl TermEntry {
         }
     }
 }
+
+/// A term listed under another name: the recovery table repeats several walking terms with the
+/// same formula (`reg_joint_acc` is `joint_acc`), so they share one implementation.
+pub struct Renamed<T> {
+    pub name: &'static str,
+    pub term: T,
+}
+
+impl<T: Term> Term for Renamed<T> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn value(&self, ctx: &StepContext<'_>) -> f64 {
+        self.term.value(ctx)
+    }
+}

@@ -73,7 +73,8 @@ pub mod style;
 pub mod task;
 pub mod tolerance;
 
-use crate::term::{RewardGroup, TermEntry};
+use crate::term::{Renamed, RewardGroup, TermEntry};
+use crate::terms::walk;
 
 pub use tolerance::f_tol;
 
@@ -268,15 +269,71 @@ pub fn terms(p: &RecoverTermParams) -> Vec<TermEntry> {
             2.5,
             Style,
         ),
-        TermEntry::new(RegJointAcc, -2.5e-7, Regularization),
-        TermEntry::new(RegJointVel, -1e-3, Regularization),
-        TermEntry::new(RegActionRate, -0.01, Regularization),
-        TermEntry::new(RegActionSmoothness, -0.05, Regularization),
-        TermEntry::new(RegTorques, -1e-5, Regularization),
-        TermEntry::new(RegJointPower, -2.5e-5, Regularization),
+        TermEntry::new(
+            Renamed {
+                name: "reg_joint_acc",
+                term: walk::JointAcc,
+            },
+            -2.5e-7,
+            Regularization,
+        ),
+        TermEntry::new(
+            Renamed {
+                name: "reg_joint_vel",
+                term: walk::JointVel,
+            },
+            -1e-3,
+            Regularization,
+        ),
+        TermEntry::new(
+            Renamed {
+                name: "reg_action_rate",
+                term: walk::ActionRate,
+            },
+            -0.01,
+            Regularization,
+        ),
+        TermEntry::new(
+            Renamed {
+                name: "reg_action_smoothness",
+                term: walk::ActionSmoothness,
+            },
+            -0.05,
+            Regularization,
+        ),
+        TermEntry::new(
+            Renamed {
+                name: "reg_torques",
+                term: walk::Torques,
+            },
+            -1e-5,
+            Regularization,
+        ),
+        TermEntry::new(
+            Renamed {
+                name: "reg_joint_power",
+                term: walk::JointPower,
+            },
+            -2.5e-5,
+            Regularization,
+        ),
         TermEntry::new(RegJointTracking, -2.5e-5, Regularization),
-        TermEntry::new(RegJointPosLimits, -2.0, Regularization),
-        TermEntry::new(RegJointVelLimits, -1.0, Regularization),
+        TermEntry::new(
+            Renamed {
+                name: "reg_joint_pos_limits",
+                term: walk::JointPosLimits,
+            },
+            -2.0,
+            Regularization,
+        ),
+        TermEntry::new(
+            Renamed {
+                name: "reg_joint_vel_limits",
+                term: walk::JointVelLimits,
+            },
+            -1.0,
+            Regularization,
+        ),
         TermEntry::new(PostAngVelXy { h_stage3: h3 }, 10.0, PostTask),
         TermEntry::new(PostLinVelXy { h_stage3: h3 }, 10.0, PostTask),
         TermEntry::new(PostOrientation { h_stage3: h3 }, 10.0, PostTask),
