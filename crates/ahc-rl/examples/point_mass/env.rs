@@ -3,7 +3,8 @@
 //! which is all a trainer needs. Used by `examples/point_mass/main.rs` and by the PPO learning test.
 //!
 //! Observation `[4]`: target - position [m] (x, y), velocity [m/s] (x, y).
-//! Action `[2]`: force [N] = 5 * clamp(a, -1, 1). Reward (one group): `-|target - position|`
+//! Action `[2]`: force [N] = 10 * clamp(a, -1, 1) against a damping of 10 N s/m, so the action
+//! is close to a velocity command [m/s] (a first-order system: the optimal policy is linear). Reward (one group): `-|target - position|`
 //! per step [m], times dt. Episodes: 2 s (100 steps at 50 Hz), time-out only.
 
 use ahc_rl::env::VecEnvironment;
@@ -17,14 +18,14 @@ const XML: &str = r#"
   <option timestep="0.01"/>
   <worldbody>
     <body name="mass">
-      <joint name="x" type="slide" axis="1 0 0" damping="0.5"/>
-      <joint name="y" type="slide" axis="0 1 0" damping="0.5"/>
+      <joint name="x" type="slide" axis="1 0 0" damping="10"/>
+      <joint name="y" type="slide" axis="0 1 0" damping="10"/>
       <geom type="sphere" size="0.05" mass="1" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
   <actuator>
-    <motor joint="x" gear="5" ctrllimited="true" ctrlrange="-1 1"/>
-    <motor joint="y" gear="5" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="x" gear="10" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="y" gear="10" ctrllimited="true" ctrlrange="-1 1"/>
   </actuator>
 </mujoco>"#;
 

@@ -1,0 +1,329 @@
+//! PPO (Schulman et al. 2017) as a driver over any [`ActorCritic`]: collect `steps_per_env`
+//! steps of every env, GAE per reward group, the multi-critic advantage, then `epochs` passes of
+//! `minibatches` shuffled minibatches, with the learning rate adapted to the KL (rsl_rl's rule).
+//! The network side (forward, clipped surrogate, value loss, backward, Adam) is the
+//! `ActorCritic`'s; this file holds everything that is plain bookkeeping.
+
+use rand::Rng;
+use rand::seq::SliceRandom;
+
+use crate::advantage;
+use crate::env::VecEnvironment;
+use crate::gae::gae;
+use crate::storage::{RolloutStorage, Transition};
+
+/// The paper's PPO settings (appendix B) and rsl_rl's defaults where the paper is silent.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PpoConfig {
+    /// Adam learning rate (initial, when adaptive).
+    pub learning_rate: f64,
+    /// Steps per env per iteration.
+    pub steps_per_env: usize,
+    /// Passes over the batch per iteration.
+    pub epochs: usize,
+    /// Minibatches per pass.
+    pub minibatches: usize,
+    /// Discount.
+    pub gamma: f32,
+    /// GAE lambda.
+    pub lambda: f32,
+    /// Surrogate clip range.
+    pub clip: f32,
+    /// Value loss coefficient.
+    pub value_coef: f32,
+    /// Clip the value loss like the surrogate.
+    pub clipped_value_loss: bool,
+    /// Entropy bonus coefficient.
+    pub entropy_coef: f32,
+    /// Gradient norm clip.
+    pub max_grad_norm: f32,
+    /// Adapt the learning rate to keep the KL near `desired_kl` (rsl_rl: x1.5 / /1.5).
+    pub adaptive_lr: bool,
+    pub desired_kl: f64,
+    /// Weight of each reward group in the multi-critic advantage (empty: all 1).
+    pub group_weights: Vec<f32>,
+}
+
+impl Default for PpoConfig {
+    fn default() -> Self {
+        Self {
+            learning_rate: 1e-3,
+            steps_per_env: 32,
+            epochs: 5,
+            minibatches: 4,
+            gamma: 0.99,
+            lambda: 0.95,
+            clip: 0.2,
+            value_coef: 1.0,
+            clipped_value_loss: true,
+            entropy_coef: 0.01,
+            max_grad_norm: 1.0,
+            adaptive_lr: true,
+            desired_kl: 0.01,
+            group_weights: Vec::new(),
+        }
+    }
+}
+
+impl PpoConfig {
+    /// Errors name the field.
+    pub fn validate(&self) -> Result<(), String> {
+        let bad = |f: &str, v: String| Err(format!("ppo.{f} = {v}"));
+        if self.learning_rate.is_nan() || self.learning_rate <= 0.0 {
+            return bad("learning_rate", self.learning_rate.to_string());
+        }
+        if self.steps_per_env == 0 || self.epochs == 0 || self.minibatches == 0 {
+            return bad("steps_per_env / epochs / minibatches", "0".into());
+        }
+        if !(0.0..=1.0).contains(&self.gamma) || !(0.0..=1.0).contains(&self.lambda) {
+            return bad(
+                "gamma / lambda",
+                format!("{} / {}", self.gamma, self.lambda),
+            );
+        }
+        if self.clip.is_nan() || self.clip <= 0.0 {
+            return bad("clip", self.clip.to_string());
+        }
+        Ok(())
+    }
+}
+
+/// What the actor-critic returns for a batch of observations.
+pub struct ActOut {
+    /// Sampled actions `[N, A]`.
+    pub actions: Vec<f32>,
+    /// Means `[N, A]`.
+    pub mean: Vec<f32>,
+    /// Log-probabilities of the sampled actions `[N]`.
+    pub log_prob: Vec<f32>,
+    /// Values per group `[N, G]`.
+    pub values: Vec<f32>,
+}
+
+/// One minibatch for the loss, `M` samples.
+pub struct Minibatch {
+    pub actor_obs: Vec<f32>,
+    pub critic_obs: Vec<f32>,
+    pub actions: Vec<f32>,
+    pub old_log_prob: Vec<f32>,
+    pub old_mean: Vec<f32>,
+    /// Combined, normalized advantages `[M]`.
+    pub advantages: Vec<f32>,
+    /// Value targets `[M, G]`.
+    pub returns: Vec<f32>,
+    /// Values at collection `[M, G]` (for the clipped value loss).
+    pub old_values: Vec<f32>,
+}
+
+/// What one gradient step measured.
+#[derive(Clone, Debug, Default)]
+pub struct UpdateStats {
+    pub surrogate_loss: f64,
+    /// Value loss per critic.
+    pub value_loss: Vec<f64>,
+    pub entropy: f64,
+    /// Mean KL(old || new) over the minibatch.
+    pub kl: f64,
+}
+
+/// The network side of PPO.
+pub trait ActorCritic {
+    /// Samples actions (and evaluates the critics) for `[N, D_actor]` / `[N, D_critic]`.
+    fn act(&mut self, actor_obs: &[f32], critic_obs: &[f32], rng: &mut dyn rand::RngCore)
+    -> ActOut;
+    /// Critic values `[N, G]`.
+    fn values(&mut self, critic_obs: &[f32]) -> Vec<f32>;
+    /// One gradient step of the PPO loss on `mb` at learning rate `lr`.
+    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats;
+}
+
+/// Means over an iteration's updates.
+#[derive(Clone, Debug, Default)]
+pub struct IterationStats {
+    pub surrogate_loss: f64,
+    pub value_loss: Vec<f64>,
+    pub entropy: f64,
+    pub kl: f64,
+    pub learning_rate: f64,
+    /// Mean reward per step per group over the rollout.
+    pub mean_reward: Vec<f64>,
+    /// Seconds collecting (simulation + inference) and updating.
+    pub collect_seconds: f64,
+    pub update_seconds: f64,
+}
+
+/// PPO state across iterations.
+pub struct Ppo {
+    pub cfg: PpoConfig,
+    pub learning_rate: f64,
+    storage: RolloutStorage,
+}
+
+impl Ppo {
+    pub fn new(cfg: PpoConfig, env: &dyn VecEnvironment) -> Self {
+        let storage = RolloutStorage::new(
+            cfg.steps_per_env,
+            env.num_envs(),
+            env.actor_obs_dim(),
+            env.critic_obs_dim(),
+            env.action_dim(),
+            env.group_names().len(),
+        );
+        Self {
+            learning_rate: cfg.learning_rate,
+            cfg,
+            storage,
+        }
+    }
+
+    /// One iteration: rollout, advantages, update.
+    pub fn iteration(
+        &mut self,
+        env: &mut dyn VecEnvironment,
+        ac: &mut dyn ActorCritic,
+        rng: &mut dyn rand::RngCore,
+    ) -> Result<IterationStats, String> {
+        let t0 = std::time::Instant::now();
+        let (n, g) = (env.num_envs(), env.group_names().len());
+        self.storage.clear();
+        let mut reward_sum = vec![0.0f64; g];
+        for _ in 0..self.cfg.steps_per_env {
+            let (a_obs, c_obs) = (env.actor_obs().to_vec(), env.critic_obs().to_vec());
+            let out = ac.act(&a_obs, &c_obs, rng);
+            env.step(&out.actions)?;
+            for (k, r) in env.rewards().iter().enumerate() {
+                reward_sum[k % g] += f64::from(*r);
+            }
+            self.storage.push(&Transition {
+                obs: &a_obs,
+                critic_obs: &c_obs,
+                actions: &out.actions,
+                action_mean: &out.mean,
+                log_probs: &out.log_prob,
+                rewards: env.rewards(),
+                values: &out.values,
+                terminated: env.terminated(),
+                truncated: env.truncated(),
+            });
+        }
+        let last = ac.values(env.critic_obs());
+        let collect_seconds = t0.elapsed().as_secs_f64();
+        let t1 = std::time::Instant::now();
+
+        // GAE per group, then the multi-critic advantage.
+        let s = &self.storage;
+        let t_len = s.t_len;
+        let mut group_adv = Vec::with_capacity(g);
+        let mut returns = vec![0.0f32; t_len * n * g];
+        for k in 0..g {
+            let col = |d: &[f32]| s.group_column(d, k);
+            let last_k: Vec<f32> = last.chunks_exact(g).map(|r| r[k]).collect();
+            let res = gae(
+                t_len,
+                n,
+                &col(&s.rewards),
+                &col(&s.values),
+                &s.terminated,
+                &s.truncated,
+                &col(&s.bootstrap),
+                &last_k,
+                self.cfg.gamma,
+                self.cfg.lambda,
+            );
+            for (i, r) in res.returns.iter().enumerate() {
+                returns[i * g + k] = *r;
+            }
+            group_adv.push(res.advantages);
+        }
+        let weights = if self.cfg.group_weights.is_empty() {
+            vec![1.0; g]
+        } else {
+            self.cfg.group_weights.clone()
+        };
+        if weights.len() != g {
+            return Err(format!(
+                "ppo.group_weights has {} entries for {g} reward groups",
+                weights.len()
+            ));
+        }
+        let adv = if g == 1 {
+            let mut a = group_adv.pop().expect("one group");
+            advantage::normalize(&mut a);
+            a
+        } else {
+            let mut a = advantage::combine(&group_adv, &weights);
+            advantage::normalize(&mut a);
+            a
+        };
+
+        // Epochs of shuffled minibatches.
+        let total = t_len * n;
+        let mb_size = total / self.cfg.minibatches;
+        let mut idx: Vec<usize> = (0..total).collect();
+        let mut stats = IterationStats {
+            value_loss: vec![0.0; g],
+            ..Default::default()
+        };
+        let mut updates = 0;
+        for _ in 0..self.cfg.epochs {
+            idx.shuffle(rng);
+            for m in 0..self.cfg.minibatches {
+                let ids = &idx[m * mb_size..(m + 1) * mb_size];
+                let mb = self.minibatch(ids, &adv, &returns);
+                let u = ac.update(&mb, &self.cfg, self.learning_rate);
+                if self.cfg.adaptive_lr {
+                    if u.kl > 2.0 * self.cfg.desired_kl {
+                        self.learning_rate = (self.learning_rate / 1.5).max(1e-5);
+                    } else if u.kl < 0.5 * self.cfg.desired_kl && u.kl > 0.0 {
+                        self.learning_rate = (self.learning_rate * 1.5).min(1e-2);
+                    }
+                }
+                stats.surrogate_loss += u.surrogate_loss;
+                stats.entropy += u.entropy;
+                stats.kl += u.kl;
+                for (a, b) in stats.value_loss.iter_mut().zip(&u.value_loss) {
+                    *a += b;
+                }
+                updates += 1;
+            }
+        }
+        let k = f64::from(updates.max(1));
+        stats.surrogate_loss /= k;
+        stats.entropy /= k;
+        stats.kl /= k;
+        stats.value_loss.iter_mut().for_each(|v| *v /= k);
+        stats.learning_rate = self.learning_rate;
+        stats.mean_reward = reward_sum
+            .iter()
+            .map(|r| r / (self.cfg.steps_per_env * n) as f64)
+            .collect();
+        stats.collect_seconds = collect_seconds;
+        stats.update_seconds = t1.elapsed().as_secs_f64();
+        Ok(stats)
+    }
+
+    fn minibatch(&self, ids: &[usize], adv: &[f32], returns: &[f32]) -> Minibatch {
+        let s = &self.storage;
+        let rows = |d: &[f32], w: usize| {
+            ids.iter()
+                .flat_map(|&i| d[i * w..(i + 1) * w].iter().copied())
+                .collect::<Vec<f32>>()
+        };
+        Minibatch {
+            actor_obs: rows(&s.obs, s.obs_dim),
+            critic_obs: rows(&s.critic_obs, s.critic_dim),
+            actions: rows(&s.actions, s.action_dim),
+            old_log_prob: rows(&s.log_probs, 1),
+            old_mean: rows(&s.action_mean, s.action_dim),
+            advantages: rows(adv, 1),
+            returns: rows(returns, s.groups),
+            old_values: rows(&s.values, s.groups),
+        }
+    }
+}
+
+/// A random `u64` for seeding sub-streams from a driver RNG.
+pub fn fork_seed(rng: &mut dyn rand::RngCore) -> u64 {
+    rng.random()
+}
