@@ -1,25 +1,13 @@
-//! Atomic file output: write to a temporary file beside the target, then rename, so a killed
-//! process never leaves a half-written report or checkpoint.
+//! File helpers of the CLI: atomic output (through `ahc_run::atomic`) and TOML configs whose
+//! errors name the file.
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
 
-/// Writes `bytes` to `path` atomically, creating parent folders.
+/// Writes `bytes` to `path` atomically, creating parent folders (see `ahc_run::atomic`).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create folder {}", dir.display()))?;
-    }
-    let tmp = path.with_extension(format!(
-        "{}.tmp{}",
-        path.extension().and_then(|e| e.to_str()).unwrap_or(""),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))?;
-    Ok(())
+    Ok(ahc_run::atomic::write(path, bytes)?)
 }
 
 /// Reads a TOML config file into `T`, naming the file in every error.

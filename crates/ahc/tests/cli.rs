@@ -27,7 +27,7 @@ fn scratch(name: &str) -> PathBuf {
 fn every_subcommand_has_help() {
     let (ok, out, _) = ahc(&["--help"]);
     assert!(ok);
-    for sub in ["rollout", "terrain", "robot", "bench"] {
+    for sub in ["rollout", "terrain", "robot", "env", "motion", "bench"] {
         assert!(out.contains(sub), "top-level help lists {sub}");
         let (ok, out, _) = ahc(&[sub, "--help"]);
         assert!(ok && out.contains("Usage: ahc"), "{sub} --help: {out}");
@@ -129,4 +129,35 @@ fn bad_config_names_the_file_and_field() {
     std::fs::write(&cfg, "dt = 0.5\n").unwrap();
     let (ok, _, err) = ahc(&["robot", "--config", cfg.to_str().unwrap()]);
     assert!(!ok && err.contains("dt = 0.5"), "{err}");
+}
+
+#[test]
+fn motion_library_is_generated_checked_and_plotted() {
+    let dir = scratch("motion");
+    let (ok, out, err) = ahc(&["motion", "--generate", dir.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert_eq!(
+        out.lines().filter(|l| l.starts_with("wrote")).count(),
+        5,
+        "{out}"
+    );
+    let clip = dir.join("walk_0.6mps.csv");
+    let png = dir.join("walk.png");
+    let (ok, out, err) = ahc(&[
+        "motion",
+        clip.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("AMP windows"), "{out}");
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    // A broken clip: the error names the file, row and column.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "0,0,0.7,0,0,0,1\n").unwrap();
+    let (ok, _, err) = ahc(&["motion", bad.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("bad.csv") && err.contains("row 1"),
+        "{err}"
+    );
 }

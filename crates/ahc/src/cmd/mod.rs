@@ -1,6 +1,7 @@
 //! One module per subcommand.
 pub mod bench;
 pub mod env;
+pub mod motion;
 pub mod robot;
 pub mod rollout;
 pub mod terrain;

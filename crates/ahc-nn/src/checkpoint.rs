@@ -1,0 +1,156 @@
+//! Save and load any module of this crate as a safetensors file.
+//!
+//! Tensors are named by their path in the module (`encoder.layers.0.weight`, `log_std`, ...).
+//! Saving serializes in memory with burn-store's `SafetensorsStore`, writes a temporary file
+//! beside the target, syncs it and renames it over the target, so a crash never leaves a
+//! half-written checkpoint. Loading reads the whole file (no memory map, so a file replaced
+//! while loading cannot fault) and checks every tensor: a missing name, an extra name or a
+//! shape mismatch is an error naming the tensor (and both shapes); a file that is not
+//! safetensors is an error naming the path.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use burn::module::Module;
+use burn::store::{ApplyError, ApplyResult, ModuleSnapshot, SafetensorsStore};
+
+use crate::error::{NnError, Result};
+
+/// Writes `module`'s parameters to `path` (atomically: temporary file, fsync, rename).
+pub fn save<M: Module>(module: &M, path: impl AsRef<Path>) -> Result<()> {
+    let path = path.as_ref();
+    let bytes = to_bytes(module).map_err(|message| NnError::Corrupt {
+        path: path.to_path_buf(),
+        message: format!("could not serialize the module: {message}"),
+    })?;
+    write_atomic(path, &bytes)
+}
+
+/// The safetensors bytes of `module`'s parameters.
+pub fn to_bytes<M: Module>(module: &M) -> std::result::Result<Vec<u8>, String> {
+    let mut store = SafetensorsStore::from_bytes(None);
+    module.save_into(&mut store).map_err(|e| e.to_string())?;
+    store.get_bytes().map_err(|e| e.to_string())
+}
+
+/// Loads the parameters in `path` into `module` and returns it. Every parameter of the module
+/// must be in the file with the same shape, and the file must have no other tensor.
+pub fn load<M: Module>(module: M, path: impl AsRef<Path>) -> Result<M> {
+    let path = path.as_ref();
+    let bytes = fs::read(path).map_err(|source| NnError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    from_bytes(module, bytes, path)
+}
+
+/// Loads safetensors `bytes` into `module`; `path` only names the source in errors.
+pub fn from_bytes<M: Module>(mut module: M, bytes: Vec<u8>, path: &Path) -> Result<M> {
+    let mut store = SafetensorsStore::from_bytes(Some(bytes))
+        .allow_partial(true)
+        .validate(false);
+    let result = module
+        .load_from(&mut store)
+        .map_err(|e| NnError::Corrupt {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    check(&result, path)?;
+    Ok(module)
+}
+
+/// Turns the first problem of an apply result into an error (shape mismatches first, then
+/// missing, then unexpected tensors), counting the rest.
+fn check(result: &ApplyResult, path: &Path) -> Result<()> {
+    let total = result.errors.len() + result.missing.len() + result.unused.len();
+    let others = total.saturating_sub(1);
+    let path = path.to_path_buf();
+    if let Some(e) = result.errors.first() {
+        return Err(match e {
+            ApplyError::ShapeMismatch {
+                path: tensor,
+                expected,
+                found,
+            } => NnError::ShapeMismatch {
+                path,
+                tensor: tensor.clone(),
+                expected: expected.to_vec(),
+                found: found.to_vec(),
+                others,
+            },
+            ApplyError::DTypeMismatch {
+                path: tensor,
+                expected,
+                found,
+            } => NnError::TensorLoad {
+                path,
+                tensor: tensor.clone(),
+                message: format!("dtype {found:?} in the file, the module expects {expected:?}"),
+            },
+            ApplyError::AdapterError {
+                path: tensor,
+                message,
+            }
+            | ApplyError::LoadError {
+                path: tensor,
+                message,
+            } => NnError::TensorLoad {
+                path,
+                tensor: tensor.clone(),
+                message: message.clone(),
+            },
+        });
+    }
+    if let Some((tensor, _)) = result.missing.first() {
+        return Err(NnError::MissingTensor {
+            path,
+            tensor: tensor.clone(),
+            others,
+        });
+    }
+    if let Some(tensor) = result.unused.first() {
+        return Err(NnError::UnexpectedTensor {
+            path,
+            tensor: tensor.clone(),
+            others,
+        });
+    }
+    Ok(())
+}
+
+/// Writes `bytes` to a fresh temporary file in `path`'s folder, syncs it, and renames it onto
+/// `path`. The temporary file is removed if any step fails.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let io = |source| NnError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| io(std::io::Error::other("the path has no file name")))?;
+    let mut tmp_name = name.to_os_string();
+    tmp_name.push(format!(
+        ".tmp-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let tmp: PathBuf = path.with_file_name(tmp_name);
+    let result = (|| -> std::io::Result<()> {
+        let mut file = fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        drop(file);
+        fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    Ok(())
+}

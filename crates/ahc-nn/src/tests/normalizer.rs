@@ -1,0 +1,55 @@
+//! RunningNorm against numpy-style (ddof = 0) statistics computed by hand.
+
+use crate::normalizer::RunningNorm;
+
+#[test]
+fn merged_batches_give_population_mean_and_var() {
+    // rows [1,10] [2,20] [3,30] [4,40]: mean [2.5, 25];
+    // var feature 0: (2.25 + 0.25 + 0.25 + 2.25) / 4 = 1.25; feature 1: 100 x = 125.
+    let mut a = RunningNorm::new(2);
+    a.update(&[1.0, 10.0, 2.0, 20.0, 3.0, 30.0]);
+    a.update(&[4.0, 40.0]);
+    let mut b = RunningNorm::new(2);
+    b.update(&[1.0, 10.0, 2.0, 20.0, 3.0, 30.0, 4.0, 40.0]);
+    for n in [&a, &b] {
+        assert_eq!(n.count, 4.0);
+        assert!((n.mean[0] - 2.5).abs() < 1e-12 && (n.mean[1] - 25.0).abs() < 1e-12);
+        assert!((n.var[0] - 1.25).abs() < 1e-12, "var0 {}", n.var[0]);
+        assert!((n.var[1] - 125.0).abs() < 1e-9, "var1 {}", n.var[1]);
+    }
+    a.update(&[]); // no rows: no change
+    assert_eq!(a.count, 4.0);
+}
+
+#[test]
+fn normalize_divides_by_std_plus_eps_and_clips() {
+    let mut n = RunningNorm::new(2);
+    n.update(&[1.0, 10.0, 2.0, 20.0, 3.0, 30.0, 4.0, 40.0]);
+    // (4 - 2.5) / (sqrt(1.25) + 0.01) = 1.5 / 1.1280340 = 1.3297472
+    // (10 - 25) / (sqrt(125) + 0.01) = -15 / 11.1903399 = -1.3404555
+    // row 2: 100 -> (97.5 / 1.128) = 86.4 -> clipped to 5; -1000 -> clipped to -5
+    let mut x = [4.0, 10.0, 100.0, -1000.0];
+    n.normalize(&mut x);
+    assert!((x[0] - 1.329_747_2).abs() < 1e-5, "{}", x[0]);
+    assert!((x[1] + 1.340_455_5).abs() < 1e-5, "{}", x[1]);
+    assert_eq!(x[2], 5.0);
+    assert_eq!(x[3], -5.0);
+}
+
+#[test]
+fn vec_round_trip_and_length_error() {
+    let mut n = RunningNorm::new(3);
+    n.update(&[1.0, 2.0, 3.0, -1.0, 0.5, 7.0]);
+    let v = n.to_vec();
+    assert_eq!(v.len(), 7);
+    let m = RunningNorm::from_vec(3, &v).unwrap();
+    assert_eq!(m, n);
+    let err = RunningNorm::from_vec(4, &v).unwrap_err().to_string();
+    assert!(err.contains("expected 9") && err.contains("found 7"), "{err}");
+}
+
+#[test]
+#[should_panic(expected = "whole number of rows")]
+fn ragged_batch_panics() {
+    RunningNorm::new(3).update(&[1.0, 2.0]);
+}

@@ -1,0 +1,121 @@
+//! Scalar metrics per iteration: a CSV (`metrics.csv`, one row per iteration, columns fixed by
+//! the first row, appended line by line and flushed) and TensorBoard events beside it.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::RunError;
+use crate::tensorboard::EventWriter;
+
+/// Writes one row of named scalars per iteration.
+pub struct Metrics {
+    csv: File,
+    csv_path: PathBuf,
+    columns: Option<Vec<String>>,
+    events: EventWriter,
+}
+
+impl Metrics {
+    /// Opens (or continues, on resume) `dir/metrics.csv` and a new event file in `dir/tb`.
+    pub fn open(dir: &Path) -> Result<Self, RunError> {
+        let csv_path = dir.join("metrics.csv");
+        let columns = match std::fs::read_to_string(&csv_path) {
+            Ok(text) => text
+                .lines()
+                .next()
+                .map(|h| h.split(',').map(str::to_string).collect()),
+            Err(_) => None,
+        };
+        let csv = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&csv_path)
+            .map_err(|e| RunError::io(&csv_path, e))?;
+        Ok(Self {
+            csv,
+            csv_path,
+            columns,
+            events: EventWriter::create(&dir.join("tb"))?,
+        })
+    }
+
+    /// Appends `values` (column name -> value) for `iteration`; the first call fixes the columns,
+    /// later missing values are written empty and unknown ones are only in TensorBoard.
+    pub fn log(&mut self, iteration: u64, values: &BTreeMap<String, f64>) -> Result<(), RunError> {
+        let mut line = String::new();
+        if self.columns.is_none() {
+            let mut cols = vec!["iteration".to_string()];
+            cols.extend(values.keys().cloned());
+            line.push_str(&cols.join(","));
+            line.push('\n');
+            self.columns = Some(cols);
+        }
+        let cols = self.columns.as_ref().expect("set above");
+        let row: Vec<String> = cols
+            .iter()
+            .map(|c| {
+                if c == "iteration" {
+                    iteration.to_string()
+                } else {
+                    values.get(c).map_or(String::new(), |v| format!("{v}"))
+                }
+            })
+            .collect();
+        line.push_str(&row.join(","));
+        line.push('\n');
+        self.csv
+            .write_all(line.as_bytes())
+            .map_err(|e| RunError::io(&self.csv_path, e))?;
+        self.csv
+            .flush()
+            .map_err(|e| RunError::io(&self.csv_path, e))?;
+        let scalars: Vec<(String, f64)> = values.iter().map(|(k, v)| (k.clone(), *v)).collect();
+        self.events.scalars(iteration as i64, &scalars)
+    }
+}
+
+/// Reads `metrics.csv` into columns (name -> values), for reports and tests.
+pub fn read_csv(path: &Path) -> Result<BTreeMap<String, Vec<f64>>, RunError> {
+    let text = std::fs::read_to_string(path).map_err(|e| RunError::io(path, e))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let mut out: BTreeMap<String, Vec<f64>> =
+        header.iter().map(|h| (h.to_string(), Vec::new())).collect();
+    for (row, line) in lines.enumerate() {
+        for (col, cell) in line.split(',').enumerate() {
+            let Some(name) = header.get(col) else {
+                return Err(RunError::Invalid {
+                    path: path.into(),
+                    reason: format!("row {} has more cells than the header", row + 2),
+                });
+            };
+            out.get_mut(*name)
+                .expect("header name")
+                .push(cell.parse().unwrap_or(f64::NAN));
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_rows_and_resume_keep_the_columns() {
+        let dir = std::env::temp_dir().join(format!("ahc-metrics-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let row = |a: f64, b: f64| BTreeMap::from([("a".to_string(), a), ("b".to_string(), b)]);
+        let mut m = Metrics::open(&dir).unwrap();
+        m.log(0, &row(1.0, 2.0)).unwrap();
+        drop(m);
+        let mut m = Metrics::open(&dir).unwrap();
+        m.log(1, &row(3.0, 4.0)).unwrap();
+        let cols = read_csv(&dir.join("metrics.csv")).unwrap();
+        assert_eq!(cols["iteration"], vec![0.0, 1.0]);
+        assert_eq!(cols["b"], vec![2.0, 4.0]);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
