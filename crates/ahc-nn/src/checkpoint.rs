@@ -51,12 +51,10 @@ pub fn from_bytes<M: Module>(mut module: M, bytes: Vec<u8>, path: &Path) -> Resu
     let mut store = SafetensorsStore::from_bytes(Some(bytes))
         .allow_partial(true)
         .validate(false);
-    let result = module
-        .load_from(&mut store)
-        .map_err(|e| NnError::Corrupt {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let result = module.load_from(&mut store).map_err(|e| NnError::Corrupt {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     check(&result, path)?;
     Ok(module)
 }

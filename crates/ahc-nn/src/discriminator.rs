@@ -58,7 +58,11 @@ impl Discriminator {
     /// Squared L2 norm of the head's weight, `[1]` (AMP practice puts weight decay on the
     /// head; add `coef * head_l2()` to the loss for that).
     pub fn head_l2(&self) -> Tensor<1> {
-        let head = self.mlp.layers.last().expect("an Mlp has at least one layer");
+        let head = self
+            .mlp
+            .layers
+            .last()
+            .expect("an Mlp has at least one layer");
         head.weight.val().square().sum() // [1]
     }
 }

@@ -17,7 +17,7 @@
 //! - [`normalizer`]: [`RunningNorm`], f64 running mean / variance with clip.
 //! - [`checkpoint`]: [`save`] / [`load`] any module as safetensors, atomically, with errors
 //!   naming the tensor and shapes.
-//! - [`error`]: [`NnError`].
+//! - [`error`]: the error enum, [`NnError`].
 //!
 //! Training (burn 0.22): build the module on [`autodiff_device()`], compute a loss `[1]`,
 //! `let grads = GradientsParams::from_grads(loss.backward(), &module);` then

@@ -41,7 +41,10 @@ impl Mlp {
         activation: Activation,
         device: &Device,
     ) -> Self {
-        assert!(in_dim > 0 && out_dim > 0, "Mlp: in_dim and out_dim must be > 0");
+        assert!(
+            in_dim > 0 && out_dim > 0,
+            "Mlp: in_dim and out_dim must be > 0"
+        );
         let mut widths = Vec::with_capacity(hidden.len() + 2);
         widths.push(in_dim);
         widths.extend_from_slice(hidden);
@@ -64,7 +67,11 @@ impl Mlp {
         let mut h = x; // [B, in]
         for (i, layer) in self.layers.iter().enumerate() {
             let z = layer.forward(h); // [B, out_i]
-            h = if i < last { self.activation.apply(z) } else { z };
+            h = if i < last {
+                self.activation.apply(z)
+            } else {
+                z
+            };
         }
         h // [B, out]
     }

@@ -67,7 +67,7 @@ impl RunningNorm {
     pub fn update(&mut self, batch: &[f32]) {
         let d = self.dim;
         assert!(
-            d > 0 && batch.len() % d == 0,
+            d > 0 && batch.len().is_multiple_of(d),
             "RunningNorm::update: batch of {} values is not a whole number of rows of dim {d}",
             batch.len()
         );
@@ -116,7 +116,7 @@ impl RunningNorm {
     pub fn normalize(&self, x: &mut [f32]) {
         let d = self.dim;
         assert!(
-            d > 0 && x.len() % d == 0,
+            d > 0 && x.len().is_multiple_of(d),
             "RunningNorm::normalize: {} values is not a whole number of rows of dim {d}",
             x.len()
         );

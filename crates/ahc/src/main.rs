@@ -26,6 +26,8 @@ enum Command {
     Robot(cmd::robot::Args),
     /// A task's observation layout, reward terms and randomization, then a random-action rollout.
     Env(cmd::env::Args),
+    /// Train a stage-1 teacher (walk or recover) with PPO into a run directory.
+    Train(cmd::train::Args),
     /// Reference clips for AMP: generate the built-in library, check and plot a clip.
     Motion(cmd::motion::Args),
     /// Benchmarks that print comparable ratios.
@@ -41,6 +43,7 @@ fn main() {
         Command::Terrain(a) => cmd::terrain::run(a),
         Command::Robot(a) => cmd::robot::run(a),
         Command::Env(a) => cmd::env::run(a),
+        Command::Train(a) => cmd::train::run(a),
         Command::Motion(a) => cmd::motion::run(a),
         Command::Bench(a) => cmd::bench::run(a),
     };

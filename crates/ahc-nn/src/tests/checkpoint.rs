@@ -34,14 +34,21 @@ fn save_load_round_trip_is_bit_identical() {
     let path = dir.join("teacher.safetensors");
     save(&a, &path).unwrap();
     let fresh = TeacherActor::new(&cfg, HIST, OBS, 20, &dev);
-    assert_ne!(vals(fresh.forward(h.clone(), o.clone())), vals(a.forward(h.clone(), o.clone())));
+    assert_ne!(
+        vals(fresh.forward(h.clone(), o.clone())),
+        vals(a.forward(h.clone(), o.clone()))
+    );
     let b = load(fresh, &path).unwrap();
     assert_eq!(vals(b.forward(h.clone(), o.clone())), vals(a.forward(h, o)));
     assert_eq!(vals(b.log_std()), vals(a.log_std()));
 
     let m = MoeActor::new(&cfg, OBS, 20, &dev);
     save(&m, dir.join("moe.safetensors")).unwrap();
-    let m2 = load(MoeActor::new(&cfg, OBS, 20, &dev), dir.join("moe.safetensors")).unwrap();
+    let m2 = load(
+        MoeActor::new(&cfg, OBS, 20, &dev),
+        dir.join("moe.safetensors"),
+    )
+    .unwrap();
     let x = input(4, OBS, 3, &dev);
     let (p, q) = (m.forward(x.clone()), m2.forward(x));
     assert_eq!(vals(p.0), vals(q.0));
@@ -49,7 +56,11 @@ fn save_load_round_trip_is_bit_identical() {
 
     let c = Critics::new(&cfg, OBS, 3, &dev);
     save(&c, dir.join("critics.safetensors")).unwrap();
-    let c2 = load(Critics::new(&cfg, OBS, 3, &dev), dir.join("critics.safetensors")).unwrap();
+    let c2 = load(
+        Critics::new(&cfg, OBS, 3, &dev),
+        dir.join("critics.safetensors"),
+    )
+    .unwrap();
     let x = input(4, OBS, 4, &dev);
     assert_eq!(vals(c.forward(x.clone())), vals(c2.forward(x)));
 
@@ -57,7 +68,11 @@ fn save_load_round_trip_is_bit_identical() {
     let ad = crate::autodiff_device();
     let d = Discriminator::new(&cfg, 100, &ad);
     save(&d, dir.join("disc.safetensors")).unwrap();
-    let d2 = load(Discriminator::new(&cfg, 100, &dev), dir.join("disc.safetensors")).unwrap();
+    let d2 = load(
+        Discriminator::new(&cfg, 100, &dev),
+        dir.join("disc.safetensors"),
+    )
+    .unwrap();
     let x = input(4, 100, 5, &dev);
     assert_eq!(vals(d.valid().forward(x.clone())), vals(d2.forward(x)));
 
@@ -67,7 +82,10 @@ fn save_load_round_trip_is_bit_identical() {
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
-    assert!(names.iter().all(|n| n.ends_with(".safetensors")), "{names:?}");
+    assert!(
+        names.iter().all(|n| n.ends_with(".safetensors")),
+        "{names:?}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -76,9 +94,16 @@ fn wrong_shape_names_the_tensor_and_both_shapes() {
     let dev = crate::device();
     let dir = scratch("shape");
     let path = dir.join("cpu.safetensors");
-    save(&TeacherActor::new(&NetConfig::cpu(), HIST, OBS, 20, &dev), &path).unwrap();
-    let err = load(TeacherActor::new(&NetConfig::paper(), HIST, OBS, 20, &dev), &path)
-        .unwrap_err();
+    save(
+        &TeacherActor::new(&NetConfig::cpu(), HIST, OBS, 20, &dev),
+        &path,
+    )
+    .unwrap();
+    let err = load(
+        TeacherActor::new(&NetConfig::paper(), HIST, OBS, 20, &dev),
+        &path,
+    )
+    .unwrap_err();
     match &err {
         NnError::ShapeMismatch {
             tensor,
@@ -95,8 +120,14 @@ fn wrong_shape_names_the_tensor_and_both_shapes() {
         other => panic!("expected a shape mismatch, got {other}"),
     }
     let msg = err.to_string();
-    assert!(msg.contains("encoder.layers.0.weight") && msg.contains("[690, 256]"), "{msg}");
-    assert!(msg.contains("[690, 1024]") && msg.contains("cpu.safetensors"), "{msg}");
+    assert!(
+        msg.contains("encoder.layers.0.weight") && msg.contains("[690, 256]"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("[690, 1024]") && msg.contains("cpu.safetensors"),
+        "{msg}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -146,10 +177,16 @@ fn corrupt_or_absent_files_name_the_path() {
 
     let absent = dir.join("absent.safetensors");
     let err = load(Critics::new(&cfg, 8, 1, &dev), &absent).unwrap_err();
-    assert!(matches!(err, NnError::Io { .. }) && err.to_string().contains("absent"), "{err}");
+    assert!(
+        matches!(err, NnError::Io { .. }) && err.to_string().contains("absent"),
+        "{err}"
+    );
 
-    let err = save(&Critics::new(&cfg, 8, 1, &dev), dir.join("no/such/dir/x.safetensors"))
-        .unwrap_err();
+    let err = save(
+        &Critics::new(&cfg, 8, 1, &dev),
+        dir.join("no/such/dir/x.safetensors"),
+    )
+    .unwrap_err();
     assert!(matches!(err, NnError::Io { .. }), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

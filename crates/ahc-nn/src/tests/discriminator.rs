@@ -54,7 +54,10 @@ fn input_grad_matches_finite_differences_and_autodiff() {
         let fd = finite_difference_input_grad(&d, &x, 1e-2, &dev);
         let err: Vec<f32> = g.iter().zip(&fd).map(|(a, b)| a - b).collect();
         let rel = max_abs(&err) / max_abs(&g);
-        assert!(rel < 1e-3, "{act:?}: relative error {rel} vs finite differences");
+        assert!(
+            rel < 1e-3,
+            "{act:?}: relative error {rel} vs finite differences"
+        );
 
         // Against burn's own first-order autodiff of sum_b score_b.
         let ad = crate::autodiff_device();
@@ -78,7 +81,12 @@ fn leaky_relu_input_grad_matches_autodiff() {
     let xa = t2(&x, B, IN, &ad).require_grad();
     let grads = d_ad.forward(xa.clone()).sum().backward();
     let auto = vals(xa.grad(&grads).unwrap());
-    assert_close(&g, &auto, 1e-5 * max_abs(&g), "leaky input_grad vs autodiff");
+    assert_close(
+        &g,
+        &auto,
+        1e-5 * max_abs(&g),
+        "leaky input_grad vs autodiff",
+    );
 }
 
 /// Gradient penalty of `d` with weight `[row, col]` of layer `layer` shifted by `h`.
@@ -106,7 +114,10 @@ fn penalty_parameter_gradient_is_nonzero_and_matches_finite_difference() {
         let g = grads
             .get::<2>(layer.weight.id)
             .unwrap_or_else(|| panic!("no gradient for layers.{l}.weight"));
-        assert!(max_abs(&vals(g)) > 0.0, "zero gradient for layers.{l}.weight");
+        assert!(
+            max_abs(&vals(g)) > 0.0,
+            "zero gradient for layers.{l}.weight"
+        );
     }
 
     // Finite difference on the first layer's weight with the largest gradient.
@@ -120,14 +131,21 @@ fn penalty_parameter_gradient_is_nonzero_and_matches_finite_difference() {
     let fd = (penalty_with_shift(&d, 0, idx, h, &x) - penalty_with_shift(&d, 0, idx, -h, &x))
         / (2.0 * h);
     let rel = (fd - analytic).abs() / analytic.abs();
-    assert!(rel < 1e-2, "penalty dP/dw: autodiff {analytic}, finite difference {fd}");
+    assert!(
+        rel < 1e-2,
+        "penalty dP/dw: autodiff {analytic}, finite difference {fd}"
+    );
 
     // And one weight of the head (the penalty is quadratic in it).
     let g1 = vals(grads.get::<2>(d.mlp.layers[2].weight.id).unwrap());
-    let fd1 = (penalty_with_shift(&d, 2, 3, h, &x) - penalty_with_shift(&d, 2, 3, -h, &x))
-        / (2.0 * h);
+    let fd1 =
+        (penalty_with_shift(&d, 2, 3, h, &x) - penalty_with_shift(&d, 2, 3, -h, &x)) / (2.0 * h);
     let rel1 = (fd1 - g1[3]).abs() / g1[3].abs().max(1e-6);
-    assert!(rel1 < 1e-2, "head dP/dw: autodiff {}, finite difference {fd1}", g1[3]);
+    assert!(
+        rel1 < 1e-2,
+        "head dP/dw: autodiff {}, finite difference {fd1}",
+        g1[3]
+    );
 }
 
 #[test]

@@ -21,7 +21,7 @@ fn log_prob_matches_hand_values() {
     //   sum = -5.0310242
     let action = t2(&[1.0, 1.0, 2.0, -1.0], 2, 2, &dev);
     let lp = vals(log_prob(mean, log_std, action));
-    assert_close(&lp, &[-3.031_024_2, -5.031_024_2], 1e-5, "log_prob");
+    assert_close(&lp, &[-3.031_024_2, -5.031_024], 1e-5, "log_prob");
     assert!((HALF_LN_2PI - 0.5 * (2.0 * std::f32::consts::PI).ln()).abs() < 1e-7);
 }
 

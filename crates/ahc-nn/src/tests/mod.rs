@@ -22,17 +22,14 @@ pub fn t1(values: &[f32], device: &Device) -> Tensor<1> {
 
 /// Values of any tensor, row-major.
 pub fn vals<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data().to_vec::<f32>().expect("f32 tensor")
+    t.into_data().try_into_vec::<f32>().expect("f32 tensor")
 }
 
 /// Asserts `|a - b| <= tol` element-wise, with the index in the message.
 pub fn assert_close(a: &[f32], b: &[f32], tol: f32, what: &str) {
     assert_eq!(a.len(), b.len(), "{what}: lengths differ");
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!(
-            (x - y).abs() <= tol,
-            "{what}[{i}]: {x} vs {y} (tol {tol})"
-        );
+        assert!((x - y).abs() <= tol, "{what}[{i}]: {x} vs {y} (tol {tol})");
     }
 }
 

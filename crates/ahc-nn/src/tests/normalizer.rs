@@ -26,12 +26,12 @@ fn normalize_divides_by_std_plus_eps_and_clips() {
     let mut n = RunningNorm::new(2);
     n.update(&[1.0, 10.0, 2.0, 20.0, 3.0, 30.0, 4.0, 40.0]);
     // (4 - 2.5) / (sqrt(1.25) + 0.01) = 1.5 / 1.1280340 = 1.3297472
-    // (10 - 25) / (sqrt(125) + 0.01) = -15 / 11.1903399 = -1.3404555
+    // (10 - 25) / (sqrt(125) + 0.01) = -15 / 11.1903399 = -1.3404418
     // row 2: 100 -> (97.5 / 1.128) = 86.4 -> clipped to 5; -1000 -> clipped to -5
     let mut x = [4.0, 10.0, 100.0, -1000.0];
     n.normalize(&mut x);
     assert!((x[0] - 1.329_747_2).abs() < 1e-5, "{}", x[0]);
-    assert!((x[1] + 1.340_455_5).abs() < 1e-5, "{}", x[1]);
+    assert!((x[1] + 1.340_441_8).abs() < 1e-5, "{}", x[1]);
     assert_eq!(x[2], 5.0);
     assert_eq!(x[3], -5.0);
 }
@@ -45,7 +45,10 @@ fn vec_round_trip_and_length_error() {
     let m = RunningNorm::from_vec(3, &v).unwrap();
     assert_eq!(m, n);
     let err = RunningNorm::from_vec(4, &v).unwrap_err().to_string();
-    assert!(err.contains("expected 9") && err.contains("found 7"), "{err}");
+    assert!(
+        err.contains("expected 9") && err.contains("found 7"),
+        "{err}"
+    );
 }
 
 #[test]

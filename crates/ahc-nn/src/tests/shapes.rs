@@ -23,7 +23,10 @@ fn every_forward_has_the_documented_shape() {
         let teacher = TeacherActor::new(&cfg, HIST, OBS + PRIV, A, &dev);
         let mean = teacher.forward(input(HIST, 1, &dev), input(OBS + PRIV, 2, &dev));
         assert_eq!(mean.dims(), [B, A]);
-        assert_eq!(teacher.latent(input(HIST, 1, &dev)).dims(), [B, cfg.latent_dim]);
+        assert_eq!(
+            teacher.latent(input(HIST, 1, &dev)).dims(),
+            [B, cfg.latent_dim]
+        );
         assert_eq!(teacher.std().dims(), [A]);
         assert_close(&vals(teacher.std()), &[1.0; A], 1e-6, "initial std");
 
@@ -63,7 +66,10 @@ fn moe_gate_sums_to_one_and_mixes_the_experts() {
     let g = vals(gate);
     for row in g.chunks(2) {
         assert!(row.iter().all(|&w| w > 0.0));
-        assert!((row.iter().sum::<f32>() - 1.0).abs() < 1e-6, "gate row {row:?}");
+        assert!(
+            (row.iter().sum::<f32>() - 1.0).abs() < 1e-6,
+            "gate row {row:?}"
+        );
     }
     // mean = w_0 * expert_0 + w_1 * expert_1, row by row.
     let e0 = vals(moe.experts[0].forward(obs.clone()));
@@ -95,11 +101,18 @@ fn config_serde_round_trip_and_unknown_fields() {
     let back: NetConfig = serde_json::from_str(&s).unwrap();
     assert_eq!(back, cfg);
     let bad = s.replacen('{', "{\"latent\": 3,", 1);
-    let err = serde_json::from_str::<NetConfig>(&bad).unwrap_err().to_string();
+    let err = serde_json::from_str::<NetConfig>(&bad)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("latent"), "{err}");
     let mut zero = NetConfig::cpu();
     zero.actor_hidden = vec![64, 0];
-    assert!(zero.validate().unwrap_err().to_string().contains("actor_hidden"));
+    assert!(
+        zero.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("actor_hidden")
+    );
 }
 
 #[test]
@@ -109,5 +122,10 @@ fn device_names() {
     assert!(crate::device_named("tpu").is_err());
     assert!(crate::device_named("cuda:x").is_err());
     #[cfg(not(feature = "cuda"))]
-    assert!(crate::device_named("cuda:0").unwrap_err().to_string().contains("cuda"));
+    assert!(
+        crate::device_named("cuda:0")
+            .unwrap_err()
+            .to_string()
+            .contains("cuda")
+    );
 }

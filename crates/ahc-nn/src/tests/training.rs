@@ -35,6 +35,11 @@ fn adam_fits_sine_ten_times_better_in_300_steps() {
     // The trained module works without autodiff too.
     let plain = burn::module::Module::valid(&model);
     let pred = vals(plain.forward(t2(&xs, n, 1, &crate::device())));
-    let mse = pred.iter().zip(&ys).map(|(p, t)| (p - t).powi(2)).sum::<f32>() / n as f32;
+    let mse = pred
+        .iter()
+        .zip(&ys)
+        .map(|(p, t)| (p - t).powi(2))
+        .sum::<f32>()
+        / n as f32;
     assert!(mse < first / 10.0);
 }

@@ -5,3 +5,4 @@ pub mod motion;
 pub mod robot;
 pub mod rollout;
 pub mod terrain;
+pub mod train;

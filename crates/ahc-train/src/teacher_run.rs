@@ -1,0 +1,363 @@
+//! `ahc train`: a stage-1 teacher (walk or recover) trained with PPO, with a self-describing run
+//! directory, CSV and TensorBoard metrics, atomic checkpoints and resume.
+//!
+//! Resume semantics: weights and normalizers come back from the newest complete checkpoint and
+//! the iteration counter continues; each iteration draws its randomness from
+//! `stream(seed, iteration)`, so no generator state needs saving. The simulated envs restart
+//! their episodes. Adam's state is saved and restored with the weights.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use ahc_env::{EnvConfig, TaskKind, VecEnv};
+use ahc_nn::{NetConfig, RunningNorm};
+use ahc_rl::env::VecEnvironment;
+use ahc_rl::ppo::{Ppo, PpoConfig};
+use ahc_rl::teacher_env::TeacherEnv;
+use ahc_run::checkpoints::Checkpoints;
+use ahc_run::metrics::Metrics;
+use ahc_run::progress::Progress;
+use ahc_run::run_dir::{RunDir, RunMeta, git_state};
+use burn::optim::AdamConfig;
+use serde::{Deserialize, Serialize};
+
+use crate::teacher_ac::{TeacherAc, teacher};
+
+/// Everything a teacher run needs; written to `config.toml` in the run directory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    /// Which preset the values started from (informative).
+    pub preset: String,
+    pub seed: u64,
+    pub num_envs: usize,
+    /// PPO iterations in total.
+    pub iterations: u64,
+    /// Iterations between checkpoints.
+    pub checkpoint_every: u64,
+    /// Checkpoints kept (0 = all).
+    pub keep_checkpoints: usize,
+    /// Simulation threads (0 = one per core).
+    pub threads: usize,
+    pub env: EnvConfig,
+    pub ppo: PpoConfig,
+    pub net: NetConfig,
+}
+
+/// The named presets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// The paper: 4096 envs, its network sizes, 10k iterations (a GPU machine's budget).
+    Paper,
+    /// What 2 cores can run: 64 envs and the small networks of `NetConfig::cpu()`.
+    Cpu,
+}
+
+impl TrainConfig {
+    pub fn preset(task: TaskKind, preset: Preset) -> Self {
+        let mut env = EnvConfig::for_task(task);
+        let mut ppo = PpoConfig::default();
+        if task == TaskKind::Recover {
+            // HoST's group weights for the multi-critic advantage, in the env's group order.
+            ppo.group_weights = ["task", "style", "regularization", "post_task"]
+                .iter()
+                .map(|g| *env.recover.group_weights.get(*g).unwrap_or(&1.0) as f32)
+                .collect();
+        }
+        match preset {
+            Preset::Paper => Self {
+                preset: "paper".into(),
+                seed: 0,
+                num_envs: 4096,
+                iterations: 10_000,
+                checkpoint_every: 100,
+                keep_checkpoints: 5,
+                threads: 0,
+                env,
+                ppo,
+                net: NetConfig::paper(),
+            },
+            Preset::Cpu => {
+                env.obs_noise.enabled = true;
+                Self {
+                    preset: "cpu".into(),
+                    seed: 0,
+                    num_envs: 64,
+                    iterations: 300,
+                    checkpoint_every: 20,
+                    keep_checkpoints: 3,
+                    threads: 0,
+                    env,
+                    ppo,
+                    net: NetConfig::cpu(),
+                }
+            }
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        self.env.validate().map_err(|e| e.to_string())?;
+        self.ppo.validate()?;
+        self.net.validate().map_err(|e| e.to_string())?;
+        if self.num_envs == 0 || self.iterations == 0 || self.checkpoint_every == 0 {
+            return Err("num_envs, iterations and checkpoint_every must be >= 1".into());
+        }
+        if !(self.num_envs * self.ppo.steps_per_env).is_multiple_of(self.ppo.minibatches) {
+            return Err(format!(
+                "num_envs * ppo.steps_per_env = {} is not divisible by ppo.minibatches = {}",
+                self.num_envs * self.ppo.steps_per_env,
+                self.ppo.minibatches
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Applies `key=value` overrides (dotted keys, TOML values: `ppo.learning_rate=3e-4`,
+/// `env.walk.scales.collision=0`, `num_envs=128`) to a config; errors name the key.
+pub fn apply_overrides(cfg: &TrainConfig, sets: &[String]) -> Result<TrainConfig, String> {
+    let mut value = toml::Value::try_from(cfg).map_err(|e| e.to_string())?;
+    for s in sets {
+        let (key, raw) = s
+            .split_once('=')
+            .ok_or_else(|| format!("--set {s}: expected key=value"))?;
+        // A TOML value (number, bool, array, quoted string), else the raw text as a string.
+        let parsed = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+            .ok()
+            .and_then(|t| t.get("v").cloned())
+            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        let mut node = &mut value;
+        let parts: Vec<&str> = key.split('.').collect();
+        for (i, p) in parts.iter().enumerate() {
+            let table = node
+                .as_table_mut()
+                .ok_or_else(|| format!("--set {key}: '{p}' is not inside a table"))?;
+            if i + 1 == parts.len() {
+                table.insert(p.to_string(), parsed.clone());
+                break;
+            }
+            node = table
+                .entry(p.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        }
+    }
+    value
+        .try_into()
+        .map_err(|e: toml::de::Error| format!("--set: {e}"))
+}
+
+/// What a finished (or interrupted) run reports.
+#[derive(Clone, Debug, Default)]
+pub struct RunSummary {
+    pub iterations_done: u64,
+    pub first_reward: Vec<f64>,
+    pub last_reward: Vec<f64>,
+    pub run_dir: PathBuf,
+}
+
+/// Trains a teacher into `out` (new run) or continues `out` (resume).
+pub fn train(
+    cfg: TrainConfig,
+    out: &Path,
+    resume: bool,
+    command: Vec<String>,
+) -> Result<RunSummary, String> {
+    cfg.validate()?;
+    let (run, start) = if resume {
+        let (run, text, _) = RunDir::open(out).map_err(|e| e.to_string())?;
+        let saved: TrainConfig =
+            toml::from_str(&text).map_err(|e| format!("{}/config.toml: {e}", out.display()))?;
+        if saved != cfg {
+            return Err(format!(
+                "{}: resume uses the run's own config.toml; drop --config/--set when resuming",
+                out.display()
+            ));
+        }
+        let start = Checkpoints::new(out, 0).latest().map_or(0, |(it, _)| it);
+        (run, start)
+    } else {
+        let (git_commit, git_dirty) = git_state(&ahc_sim::paths::repo_root());
+        let meta = RunMeta {
+            seed: cfg.seed,
+            command,
+            git_commit,
+            git_dirty,
+            ahc_version: env!("CARGO_PKG_VERSION").into(),
+            mujoco_version: "3.17.0".into(),
+            started_unix: std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs()),
+            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        };
+        let text = toml::to_string(&cfg).map_err(|e| e.to_string())?;
+        (
+            RunDir::create(out, &text, &meta).map_err(|e| e.to_string())?,
+            0,
+        )
+    };
+
+    let vec_env = VecEnv::new(cfg.env.clone(), cfg.num_envs, cfg.threads, cfg.seed)
+        .map_err(|e| e.to_string())?;
+    let mut env = TeacherEnv::new(vec_env);
+    let (h, d, p) = (
+        env.history_dim(),
+        env.env.obs_dim(),
+        env.env.privileged_dim(),
+    );
+    let groups = env.group_names();
+    let terms = env.env.terms();
+    let mut ac = teacher(
+        &cfg.net,
+        h,
+        d + p,
+        env.critic_obs_dim(),
+        env.action_dim(),
+        groups.len(),
+        cfg.ppo.max_grad_norm,
+    );
+    let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
+    if start > 0 {
+        let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
+        load_checkpoint(&mut ac, &dir)?;
+        eprintln!(
+            "resuming {} at iteration {start} from {}",
+            run.path.display(),
+            dir.display()
+        );
+    }
+    let mut ppo = Ppo::new(cfg.ppo.clone(), &env);
+    let mut metrics = Metrics::open(&run.path).map_err(|e| e.to_string())?;
+    let progress = Progress::new(
+        &format!("train {:?}", cfg.env.task).to_lowercase(),
+        start,
+        cfg.iterations,
+    );
+    let mut summary = RunSummary {
+        iterations_done: start,
+        run_dir: run.path.clone(),
+        ..RunSummary::default()
+    };
+    for it in start..cfg.iterations {
+        let mut rng = ahc_sim::rng::stream(cfg.seed, it as usize, "ppo");
+        let t0 = std::time::Instant::now();
+        let st = ppo.iteration(&mut env, &mut ac, &mut rng)?;
+        let wall = t0.elapsed().as_secs_f64();
+        let ep = env.env.drain_episodes();
+        let mut row = BTreeMap::new();
+        // Every column in every row (NaN when no episode ended), so the CSV's columns, fixed by
+        // its first row, hold all of them.
+        for (g, name) in groups.iter().enumerate() {
+            row.insert(format!("reward/{name}"), st.mean_reward[g]);
+            row.insert(format!("value_loss/{name}"), st.value_loss[g]);
+            row.insert(
+                format!("episode_return/{name}"),
+                ep.group_means.get(name).copied().unwrap_or(f64::NAN),
+            );
+        }
+        for (term, _, _) in &terms {
+            row.insert(
+                format!("episode_term/{term}"),
+                ep.term_means.get(*term).copied().unwrap_or(f64::NAN),
+            );
+        }
+        row.insert("episode/count".into(), ep.count as f64);
+        row.insert("episode/length".into(), ep.mean_length);
+        row.insert(
+            "episode/final_head_height".into(),
+            ep.mean_final_head_height,
+        );
+        row.insert("episode/divergences".into(), ep.divergences as f64);
+        row.insert("ppo/surrogate".into(), st.surrogate_loss);
+        row.insert("ppo/entropy".into(), st.entropy);
+        row.insert("ppo/kl".into(), st.kl);
+        row.insert("ppo/learning_rate".into(), st.learning_rate);
+        row.insert(
+            "ppo/action_std".into(),
+            ac.action_std().iter().map(|v| f64::from(*v)).sum::<f64>() / 20.0,
+        );
+        let steps = (cfg.num_envs * cfg.ppo.steps_per_env) as f64;
+        row.insert("perf/steps_per_second".into(), steps / wall);
+        row.insert("perf/collect_seconds".into(), st.collect_seconds);
+        row.insert("perf/update_seconds".into(), st.update_seconds);
+        metrics.log(it, &row).map_err(|e| e.to_string())?;
+        if summary.first_reward.is_empty() {
+            summary.first_reward = st.mean_reward.clone();
+        }
+        summary.last_reward = st.mean_reward.clone();
+        summary.iterations_done = it + 1;
+        progress.update(
+            it + 1,
+            &format!(
+                "reward {:.4} | {:.0} steps/s | collect {:.1} s, update {:.1} s",
+                st.mean_reward.iter().sum::<f64>(),
+                steps / wall,
+                st.collect_seconds,
+                st.update_seconds
+            ),
+        );
+        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations {
+            save_checkpoint(&ac, &ckpts, it + 1)?;
+        }
+    }
+    Ok(summary)
+}
+
+fn norm_bytes(n: &RunningNorm) -> Vec<u8> {
+    serde_json::to_vec(&n.to_vec()).expect("f64 vector serializes")
+}
+
+fn save_checkpoint(ac: &TeacherAc, ckpts: &Checkpoints, iteration: u64) -> Result<(), String> {
+    let model = ac.model.as_ref().expect("model present between updates");
+    let weights = ahc_nn::checkpoint::to_bytes(model)?;
+    ckpts
+        .save(
+            iteration,
+            &[
+                ("model.safetensors", weights),
+                (
+                    "optimizer.bpk",
+                    ac.optim
+                        .into_bytes()
+                        .map_err(|e| format!("saving the optimizer state: {e:?}"))?
+                        .to_vec(),
+                ),
+                ("actor_norm.json", norm_bytes(&ac.actor_norm)),
+                ("critic_norm.json", norm_bytes(&ac.critic_norm)),
+                ("iteration.txt", iteration.to_string().into_bytes()),
+            ],
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Restores weights and normalizers from a checkpoint folder; errors name the file.
+pub fn load_checkpoint(ac: &mut TeacherAc, dir: &Path) -> Result<(), String> {
+    let path = dir.join("model.safetensors");
+    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let model = ac.model.take().expect("model present");
+    let model = ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| e.to_string())?;
+    ac.model = Some(model);
+    let opt_path = dir.join("optimizer.bpk");
+    let opt = std::fs::read(&opt_path).map_err(|e| format!("{}: {e}", opt_path.display()))?;
+    let fresh = std::mem::replace(&mut ac.optim, AdamConfig::new().init());
+    ac.optim = fresh
+        .from_bytes(burn::tensor::Bytes::from_bytes_vec(opt))
+        .map_err(|e| {
+            format!(
+                "{}: not an optimizer state of this model: {e:?}",
+                opt_path.display()
+            )
+        })?;
+    for (name, norm) in [
+        ("actor_norm.json", &mut ac.actor_norm),
+        ("critic_norm.json", &mut ac.critic_norm),
+    ] {
+        let p = dir.join(name);
+        let text = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let state: Vec<f64> =
+            serde_json::from_slice(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+        *norm =
+            RunningNorm::from_vec(norm.dim, &state).map_err(|e| format!("{}: {e}", p.display()))?;
+    }
+    Ok(())
+}

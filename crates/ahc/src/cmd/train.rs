@@ -1,0 +1,100 @@
+//! `ahc train`: a stage-1 teacher with PPO (see `ahc_train::teacher_run`).
+
+use std::path::PathBuf;
+
+use ahc_train::teacher_run::{Preset, TrainConfig, apply_overrides, train};
+use anyhow::{Result, anyhow};
+
+use super::env::Task;
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum PresetArg {
+    /// What 2 cores can run: 64 envs, small networks, 300 iterations.
+    Cpu,
+    /// The paper: 4096 envs, its networks, 10k iterations (GPU-sized).
+    Paper,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Which teacher.
+    #[arg(long, value_enum)]
+    task: Task,
+    /// Starting values.
+    #[arg(long, value_enum, default_value = "cpu")]
+    preset: PresetArg,
+    /// A full config (TOML, fields of `TrainConfig`, e.g. a run's config.toml) instead of a preset.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Overrides, dotted keys with TOML values: --set ppo.learning_rate=3e-4 --set num_envs=128.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Shortcut for --set iterations=N.
+    #[arg(long)]
+    iterations: Option<u64>,
+    /// Run directory (default runs/<task>-<unix time>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Continue the run in this directory from its newest checkpoint (with its own config).
+    #[arg(long, conflicts_with_all = ["config", "out"])]
+    resume: Option<PathBuf>,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let task = a.task.into();
+    let command: Vec<String> = std::env::args().collect();
+    if let Some(dir) = &a.resume {
+        let text = std::fs::read_to_string(dir.join("config.toml")).map_err(|e| {
+            anyhow!(
+                "{}: {e} (is it a run directory?)",
+                dir.join("config.toml").display()
+            )
+        })?;
+        let cfg: TrainConfig =
+            toml::from_str(&text).map_err(|e| anyhow!("{}/config.toml: {e}", dir.display()))?;
+        let s = train(cfg, dir, true, command).map_err(|e| anyhow!(e))?;
+        println!(
+            "run {} at iteration {}",
+            s.run_dir.display(),
+            s.iterations_done
+        );
+        return Ok(());
+    }
+    let base = match &a.config {
+        Some(p) => crate::io::read_toml::<TrainConfig>(p)?,
+        None => TrainConfig::preset(
+            task,
+            match a.preset {
+                PresetArg::Cpu => Preset::Cpu,
+                PresetArg::Paper => Preset::Paper,
+            },
+        ),
+    };
+    let mut sets = a.sets.clone();
+    if let Some(n) = a.iterations {
+        sets.push(format!("iterations={n}"));
+    }
+    let mut cfg = apply_overrides(&base, &sets).map_err(|e| anyhow!(e))?;
+    cfg.env.task = task;
+    let out = a.out.unwrap_or_else(|| {
+        let t = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        PathBuf::from(format!("runs/{:?}-{t}", cfg.env.task).to_lowercase())
+    });
+    let s = train(cfg, &out, false, command).map_err(|e| anyhow!(e))?;
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!(
+        "run {}: {} iterations; mean reward per step {} -> {}",
+        s.run_dir.display(),
+        s.iterations_done,
+        fmt(&s.first_reward),
+        fmt(&s.last_reward)
+    );
+    Ok(())
+}

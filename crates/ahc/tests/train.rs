@@ -1,0 +1,152 @@
+//! `ahc train` end to end on the real simulator: the run directory, metrics and checkpoints; a
+//! SIGKILL mid-run loses at most one checkpoint interval and `--resume` continues; a corrupt
+//! checkpoint is a clear error.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn ahc() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ahc"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ahc-train-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// A tiny run: 8 envs x 8 steps per iteration, small networks.
+fn small(task: &str, out: &Path, iterations: u64) -> Command {
+    let mut c = ahc();
+    c.args([
+        "train",
+        "--task",
+        task,
+        "--out",
+        out.to_str().unwrap(),
+        "--iterations",
+        &iterations.to_string(),
+    ])
+    .args([
+        "--set",
+        "num_envs=8",
+        "--set",
+        "ppo.steps_per_env=8",
+        "--set",
+        "checkpoint_every=1",
+        "--set",
+        "threads=1",
+    ]);
+    c
+}
+
+fn metric_rows(run: &Path) -> usize {
+    std::fs::read_to_string(run.join("metrics.csv"))
+        .map_or(0, |t| t.lines().count().saturating_sub(1))
+}
+
+#[test]
+fn a_short_run_writes_its_directory() {
+    let out = scratch("short");
+    let o = small("recover", &out, 2).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["config.toml", "meta.json", "metrics.csv"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["seed"], 0);
+    assert_eq!(metric_rows(&out), 2);
+    let header = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    for col in [
+        "reward/task",
+        "value_loss/post_task",
+        "ppo/kl",
+        "perf/steps_per_second",
+    ] {
+        assert!(header.lines().next().unwrap().contains(col), "{col}");
+    }
+    assert!(
+        out.join("checkpoints/ckpt_00000002/model.safetensors")
+            .is_file()
+    );
+    assert!(std::fs::read_dir(out.join("tb")).unwrap().count() >= 1);
+    // The same directory again without --resume is refused, nothing overwritten.
+    let o = small("recover", &out, 2).output().unwrap();
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--resume"));
+}
+
+#[test]
+fn sigkill_then_resume_loses_at_most_one_interval() {
+    let out = scratch("kill");
+    let mut child = small("walk", &out, 30)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let ckpt = |n: u64| out.join(format!("checkpoints/ckpt_{n:08}/COMPLETE"));
+    let start = Instant::now();
+    while !ckpt(2).exists() {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no second checkpoint within 120 s"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let latest = (1..=30).rev().find(|n| ckpt(*n).exists()).unwrap();
+    assert!(
+        latest < 30,
+        "killed before the end (latest checkpoint {latest})"
+    );
+    let rows = metric_rows(&out) as u64;
+    assert!(
+        rows <= latest + 1,
+        "at most one iteration past the newest checkpoint: {rows} rows, checkpoint {latest}"
+    );
+    let o = ahc()
+        .args(["train", "--task", "walk", "--resume", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains(&format!("at iteration {latest}")), "{err}");
+    assert!(ckpt(30).exists());
+    // The CSV's last row is the last iteration.
+    let text = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    assert!(
+        text.lines().last().unwrap().starts_with("29,"),
+        "{}",
+        text.lines().last().unwrap()
+    );
+}
+
+#[test]
+fn corrupt_checkpoint_is_a_clear_error() {
+    let out = scratch("corrupt");
+    assert!(small("walk", &out, 1).status().unwrap().success());
+    // Pretend the run was longer, then break its checkpoint.
+    let cfg = out.join("config.toml");
+    let text = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .replace("iterations = 1\n", "iterations = 3\n");
+    std::fs::write(&cfg, text).unwrap();
+    let weights = out.join("checkpoints/ckpt_00000001/model.safetensors");
+    std::fs::write(&weights, b"not a safetensors file").unwrap();
+    let o = ahc()
+        .args(["train", "--task", "walk", "--resume", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("model.safetensors"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(&weights).unwrap(),
+        b"not a safetensors file",
+        "nothing overwritten"
+    );
+}
