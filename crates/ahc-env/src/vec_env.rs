@@ -43,6 +43,9 @@ pub struct EpisodeStats {
     pub mean_distance: f64,
     /// What the simulator reported for the diverged episodes (each env was reset).
     pub divergence_reasons: Vec<String>,
+    /// Share of episodes that ran to the time-out with the head above 1 m (the recovery task's
+    /// head-height target): stood up and held it.
+    pub stood_share: f64,
 }
 
 /// N environments of one task.
@@ -389,6 +392,11 @@ impl VecEnv {
         st.mean_final_head_height = eps.iter().map(|e| e.final_head_height).sum::<f64>() / n;
         st.mean_distance = eps.iter().map(|e| e.distance).sum::<f64>() / n;
         st.divergence_reasons = eps.iter().filter_map(|e| e.divergence.clone()).collect();
+        st.stood_share = eps
+            .iter()
+            .filter(|e| e.end == EpisodeEnd::TimeOut && e.final_head_height > 1.0)
+            .count() as f64
+            / n;
         st
     }
 }

@@ -162,6 +162,19 @@ pub fn train(
     resume: bool,
     command: Vec<String>,
 ) -> Result<RunSummary, String> {
+    train_until(cfg, out, resume, command, None)
+}
+
+/// Like [`train`], stopping (with a checkpoint) after the first iteration that ends past
+/// `max_seconds` of wall time, if given.
+pub fn train_until(
+    cfg: TrainConfig,
+    out: &Path,
+    resume: bool,
+    command: Vec<String>,
+    max_seconds: Option<f64>,
+) -> Result<RunSummary, String> {
+    let wall_start = std::time::Instant::now();
     cfg.validate()?;
     let (run, start) = if resume {
         let (run, text, _) = RunDir::open(out).map_err(|e| e.to_string())?;
@@ -267,6 +280,14 @@ pub fn train(
             ep.mean_final_head_height,
         );
         row.insert("episode/divergences".into(), ep.divergences as f64);
+        row.insert(
+            "episode/stood_share".into(),
+            if ep.count > 0 {
+                ep.stood_share
+            } else {
+                f64::NAN
+            },
+        );
         row.insert("ppo/surrogate".into(), st.surrogate_loss);
         row.insert("ppo/entropy".into(), st.entropy);
         row.insert("ppo/kl".into(), st.kl);
@@ -295,8 +316,12 @@ pub fn train(
                 st.update_seconds
             ),
         );
-        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations {
+        let out_of_time = max_seconds.is_some_and(|s| wall_start.elapsed().as_secs_f64() > s);
+        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
             save_checkpoint(&ac, &ckpts, it + 1)?;
+        }
+        if out_of_time {
+            break;
         }
     }
     Ok(summary)

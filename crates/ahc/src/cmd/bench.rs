@@ -27,6 +27,93 @@ enum What {
     Sim(SimArgs),
     /// The environments (observations, rewards, resets) against the bare batched simulator.
     Env(EnvArgs),
+    /// Train a teacher on the cpu preset for a wall-clock budget; print where its curve starts and ends.
+    Learn(LearnArgs),
+}
+
+#[derive(clap::Args)]
+struct LearnArgs {
+    /// Which teacher.
+    #[arg(long, value_enum)]
+    task: super::env::Task,
+    /// Wall-clock budget [min].
+    #[arg(long, default_value_t = 30.0)]
+    minutes: f64,
+    /// Run directory (default runs/bench-learn-<task>-<unix time>).
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+    /// Overrides of the cpu preset (as `ahc train --set`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+}
+
+/// The metric that says how far a teacher got: velocity tracking for walk, standing up and
+/// holding it for recover.
+fn learn_metric(task: ahc_env::TaskKind) -> (&'static str, &'static str) {
+    match task {
+        ahc_env::TaskKind::Walk => (
+            "episode_term/track_lin_vel",
+            "linear-velocity tracking reward per episode (max 2.0 x 20 s = 40)",
+        ),
+        ahc_env::TaskKind::Recover => (
+            "episode/stood_share",
+            "share of episodes ending with the head above 1 m after 10 s",
+        ),
+    }
+}
+
+fn bench_learn(a: LearnArgs) -> Result<()> {
+    use ahc_train::teacher_run::{Preset, TrainConfig, apply_overrides, train_until};
+    let task: ahc_env::TaskKind = a.task.into();
+    let mut sets = a.sets.clone();
+    sets.push("iterations=1000000".into());
+    let cfg = apply_overrides(&TrainConfig::preset(task, Preset::Cpu), &sets)
+        .map_err(|e| anyhow::anyhow!(e))?;
+    let out = a.out.unwrap_or_else(|| {
+        let t = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        std::path::PathBuf::from(format!("runs/bench-learn-{:?}-{t}", task).to_lowercase())
+    });
+    let s = train_until(
+        cfg,
+        &out,
+        false,
+        std::env::args().collect(),
+        Some(a.minutes * 60.0),
+    )
+    .map_err(|e| anyhow::anyhow!(e))?;
+    let cols = ahc_run::metrics::read_csv(&out.join("metrics.csv"))?;
+    let (key, what) = learn_metric(task);
+    let curve: Vec<f64> = cols
+        .get(key)
+        .map(|v| v.iter().copied().filter(|x| x.is_finite()).collect())
+        .unwrap_or_default();
+    let window = (curve.len() / 10).max(1);
+    let mean = |v: &[f64]| {
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v.iter().sum::<f64>() / v.len() as f64
+        }
+    };
+    let (start, end) = (
+        mean(&curve[..window.min(curve.len())]),
+        mean(&curve[curve.len().saturating_sub(window)..]),
+    );
+    let sps = cols
+        .get("perf/steps_per_second")
+        .map_or(f64::NAN, |v| mean(v));
+    println!(
+        "ahc bench learn: {task:?}, cpu preset, {:.1} min, {} iterations, {:.0} env steps/s",
+        a.minutes, s.iterations_done, sps
+    );
+    println!("  {what}: {start:.3} (first 10 % of iterations) -> {end:.3} (last 10 %)");
+    println!(
+        "  the whole curve: {} (column {key})",
+        out.join("metrics.csv").display()
+    );
+    Ok(())
 }
 
 #[derive(clap::Args)]
@@ -205,6 +292,7 @@ pub fn run(args: Args) -> Result<()> {
     match args.what {
         What::Sim(a) => bench_sim(a),
         What::Env(a) => bench_env(a),
+        What::Learn(a) => bench_learn(a),
     }
 }
 
