@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use ahc_sim::math::quat_from_axis_angle;
+use ahc_sim::math::{quat_from_axis_angle, quat_mul};
 use ahc_sim::rng::{Rng as SimRng, stream};
 use ahc_sim::{G1Model, NUM_JOINTS, ResetState, RobotSim, physics};
 use ahc_terrain::Terrain;
@@ -444,14 +444,4 @@ impl Slot {
     pub fn on_grid(sh: &Shared) -> bool {
         sh.cfg.scene == SceneKind::Grid
     }
-}
-
-/// Hamilton product a * b of (w, x, y, z) quaternions.
-pub fn quat_mul(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
-    [
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
-    ]
 }

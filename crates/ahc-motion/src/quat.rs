@@ -1,5 +1,8 @@
 //! Quaternion helpers in the motion files' convention: `[x, y, z, w]` (scalar last), unit
-//! length, body -> world. Angles in rad.
+//! length, body -> world. Angles in rad. The rotation arithmetic is ahc-sim's (`ahc_sim::math`,
+//! scalar first); these wrappers only reorder.
+
+use ahc_sim::math;
 
 /// The identity rotation.
 pub const IDENTITY: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
@@ -22,8 +25,7 @@ pub fn normalize(q: [f64; 4]) -> [f64; 4] {
 
 /// Rotation by `angle` about the unit `axis`.
 pub fn from_axis_angle(axis: [f64; 3], angle: f64) -> [f64; 4] {
-    let (s, c) = (0.5 * angle).sin_cos();
-    [axis[0] * s, axis[1] * s, axis[2] * s, c]
+    from_wxyz(math::quat_from_axis_angle(axis, angle))
 }
 
 /// Rotation by `pitch` about the world y axis (positive pitch tips the body's x axis down).
@@ -33,29 +35,22 @@ pub fn from_pitch(pitch: f64) -> [f64; 4] {
 
 /// Hamilton product `a * b` (apply `b` first, then `a`).
 pub fn mul(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
-    let [ax, ay, az, aw] = *a;
-    let [bx, by, bz, bw] = *b;
-    [
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-        aw * bw - ax * bx - ay * by - az * bz,
-    ]
+    from_wxyz(math::quat_mul(&to_wxyz(a), &to_wxyz(b)))
 }
 
 /// Rotates the body-frame vector `v` into the world frame.
 pub fn rotate(q: &[f64; 4], v: &[f64; 3]) -> [f64; 3] {
-    let [x, y, z, w] = *q;
-    let t = [
-        2.0 * (y * v[2] - z * v[1]),
-        2.0 * (z * v[0] - x * v[2]),
-        2.0 * (x * v[1] - y * v[0]),
-    ];
-    [
-        v[0] + w * t[0] + (y * t[2] - z * t[1]),
-        v[1] + w * t[1] + (z * t[0] - x * t[2]),
-        v[2] + w * t[2] + (x * t[1] - y * t[0]),
-    ]
+    math::quat_rotate(&to_wxyz(q), v)
+}
+
+/// (x, y, z, w) -> ahc-sim's (w, x, y, z).
+pub fn to_wxyz(q: &[f64; 4]) -> [f64; 4] {
+    [q[3], q[0], q[1], q[2]]
+}
+
+/// ahc-sim's (w, x, y, z) -> (x, y, z, w).
+pub fn from_wxyz(q: [f64; 4]) -> [f64; 4] {
+    [q[1], q[2], q[3], q[0]]
 }
 
 /// Spherical interpolation from `a` (u = 0) to `b` (u = 1) along the shorter arc; falls back to

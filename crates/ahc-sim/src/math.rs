@@ -39,6 +39,16 @@ pub fn quat_from_axis_angle(axis: [f64; 3], angle: f64) -> [f64; 4] {
     [c, axis[0] * s, axis[1] * s, axis[2] * s]
 }
 
+/// Hamilton product `a * b` of (w, x, y, z) quaternions (apply `b` first, then `a`).
+pub fn quat_mul(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
 /// Yaw [rad] of a quaternion (heading of the body x axis in the world xy plane).
 pub fn yaw(q: &[f64; 4]) -> f64 {
     let [w, x, y, z] = *q;
