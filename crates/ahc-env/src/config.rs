@@ -46,6 +46,10 @@ pub struct WalkConfig {
     pub terms: WalkTermParams,
     /// Scale overrides by term name (0 switches a term off).
     pub scales: BTreeMap<String, f64>,
+    /// Clip the step reward at zero (legged_gym's `only_positive_rewards`): with penalties
+    /// dominating early, an unclipped return teaches the policy to fall at once (measured: 6-step
+    /// episodes after 100 iterations of the cpu preset).
+    pub only_positive_rewards: bool,
     /// Bodies whose contact ends the episode (the torso is fused into the pelvis).
     pub terminate_contacts: Vec<String>,
     /// Bodies counted by the collision term.
@@ -64,6 +68,7 @@ impl Default for WalkConfig {
             episode_length: 20.0,
             terms: WalkTermParams::default(),
             scales: BTreeMap::new(),
+            only_positive_rewards: true,
             terminate_contacts: vec!["pelvis".into()],
             collision_bodies: [
                 both("hip_roll_link"),

@@ -283,6 +283,9 @@ impl Slot {
         } else {
             sh.terms
                 .evaluate(&ctx, &mut self.term_values, &mut self.rewards);
+            if cfg.task == TaskKind::Walk && cfg.walk.only_positive_rewards {
+                self.rewards[0] = self.rewards[0].max(0.0);
+            }
         }
         for (sum, v) in self.term_sums.iter_mut().zip(&self.term_values) {
             *sum += v;

@@ -36,6 +36,11 @@ pub struct TeacherAc {
     pub optim: ModuleOptimizer,
     pub actor_norm: RunningNorm,
     pub critic_norm: RunningNorm,
+    /// Statistics gathered during the current rollout; they replace the ones in use at the start
+    /// of the next rollout, so one iteration (collection and update) normalizes one way and the
+    /// stored log-probabilities stay consistent with the update's.
+    pending_actor_norm: RunningNorm,
+    pending_critic_norm: RunningNorm,
     history_dim: usize,
     actor_in: usize,
     critic_dim: usize,
@@ -72,6 +77,8 @@ pub fn teacher(
         optim,
         actor_norm: RunningNorm::new(history_dim + actor_in),
         critic_norm: RunningNorm::new(critic_dim),
+        pending_actor_norm: RunningNorm::new(history_dim + actor_in),
+        pending_critic_norm: RunningNorm::new(critic_dim),
         history_dim,
         actor_in,
         critic_dim,
@@ -88,6 +95,12 @@ impl TeacherAc {
         self.model
             .as_ref()
             .expect("the model is only taken during an optimizer step")
+    }
+
+    /// Makes the pending statistics equal to the ones in use (after loading a checkpoint).
+    pub fn sync_pending_norms(&mut self) {
+        self.pending_actor_norm = self.actor_norm.clone();
+        self.pending_critic_norm = self.critic_norm.clone();
     }
 
     /// The actor's std per action.
@@ -123,8 +136,13 @@ impl ActorCritic for TeacherAc {
         rng: &mut dyn rand::RngCore,
     ) -> ActOut {
         let n = actor_obs.len() / (self.history_dim + self.actor_in);
-        self.actor_norm.update(actor_obs);
-        self.critic_norm.update(critic_obs);
+        if self.inference.is_none() {
+            // A new rollout: take the statistics gathered so far, then the inference copy.
+            self.actor_norm = self.pending_actor_norm.clone();
+            self.critic_norm = self.pending_critic_norm.clone();
+        }
+        self.pending_actor_norm.update(actor_obs);
+        self.pending_critic_norm.update(critic_obs);
         let mut a = actor_obs.to_vec();
         self.actor_norm.normalize(&mut a);
         let mut c = critic_obs.to_vec();

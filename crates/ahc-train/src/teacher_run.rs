@@ -21,6 +21,7 @@ use ahc_run::run_dir::{RunDir, RunMeta, git_state};
 use burn::optim::AdamConfig;
 use serde::{Deserialize, Serialize};
 
+use crate::amp::{Amp, AmpConfig, AmpEnv};
 use crate::teacher_ac::{TeacherAc, teacher};
 
 /// Everything a teacher run needs; written to `config.toml` in the run directory.
@@ -42,6 +43,7 @@ pub struct TrainConfig {
     pub env: EnvConfig,
     pub ppo: PpoConfig,
     pub net: NetConfig,
+    pub amp: AmpConfig,
 }
 
 /// The named presets.
@@ -64,8 +66,18 @@ impl TrainConfig {
                 .map(|g| *env.recover.group_weights.get(*g).unwrap_or(&1.0) as f32)
                 .collect();
         }
+        let amp = match task {
+            TaskKind::Walk => AmpConfig::default(),
+            TaskKind::Recover => AmpConfig {
+                alpha: 50.0,
+                group: "style".into(),
+                clip_prefix: "standup".into(),
+                ..AmpConfig::default()
+            },
+        };
         match preset {
             Preset::Paper => Self {
+                amp,
                 preset: "paper".into(),
                 seed: 0,
                 num_envs: 4096,
@@ -80,6 +92,7 @@ impl TrainConfig {
             Preset::Cpu => {
                 env.obs_noise.enabled = true;
                 Self {
+                    amp,
                     preset: "cpu".into(),
                     seed: 0,
                     num_envs: 64,
@@ -211,14 +224,17 @@ pub fn train_until(
 
     let vec_env = VecEnv::new(cfg.env.clone(), cfg.num_envs, cfg.threads, cfg.seed)
         .map_err(|e| e.to_string())?;
-    let mut env = TeacherEnv::new(vec_env);
+    let teacher_env = TeacherEnv::new(vec_env);
     let (h, d, p) = (
-        env.history_dim(),
-        env.env.obs_dim(),
-        env.env.privileged_dim(),
+        teacher_env.history_dim(),
+        teacher_env.env.obs_dim(),
+        teacher_env.env.privileged_dim(),
     );
+    let clips = ahc_motion::default_library(ahc_motion::LAFAN_FPS);
+    let amp = Amp::new(cfg.amp.clone(), &cfg.net, clips)?;
+    let mut env = AmpEnv::new(teacher_env, amp)?;
     let groups = env.group_names();
-    let terms = env.env.terms();
+    let terms = env.inner.env.terms();
     let mut ac = teacher(
         &cfg.net,
         h,
@@ -231,7 +247,7 @@ pub fn train_until(
     let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
-        load_checkpoint(&mut ac, &dir)?;
+        load_checkpoint(&mut ac, &mut env.amp, &dir)?;
         eprintln!(
             "resuming {} at iteration {start} from {}",
             run.path.display(),
@@ -255,7 +271,8 @@ pub fn train_until(
         let t0 = std::time::Instant::now();
         let st = ppo.iteration(&mut env, &mut ac, &mut rng)?;
         let wall = t0.elapsed().as_secs_f64();
-        let ep = env.env.drain_episodes();
+        let ep = env.inner.env.drain_episodes();
+        let amp_st = env.amp.update(&mut rng)?;
         let mut row = BTreeMap::new();
         // Every column in every row (NaN when no episode ended), so the CSV's columns, fixed by
         // its first row, hold all of them.
@@ -288,6 +305,11 @@ pub fn train_until(
                 f64::NAN
             },
         );
+        row.insert("amp/loss".into(), amp_st.loss);
+        row.insert("amp/gradient_penalty".into(), amp_st.gradient_penalty);
+        row.insert("amp/d_reference".into(), amp_st.d_reference);
+        row.insert("amp/d_policy".into(), amp_st.d_policy);
+        row.insert("amp/style_reward".into(), amp_st.style_reward);
         row.insert("ppo/surrogate".into(), st.surrogate_loss);
         row.insert("ppo/entropy".into(), st.entropy);
         row.insert("ppo/kl".into(), st.kl);
@@ -318,7 +340,7 @@ pub fn train_until(
         );
         let out_of_time = max_seconds.is_some_and(|s| wall_start.elapsed().as_secs_f64() > s);
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
-            save_checkpoint(&ac, &ckpts, it + 1)?;
+            save_checkpoint(&ac, &env.amp, &ckpts, it + 1)?;
         }
         if out_of_time {
             break;
@@ -331,7 +353,12 @@ fn norm_bytes(n: &RunningNorm) -> Vec<u8> {
     serde_json::to_vec(&n.to_vec()).expect("f64 vector serializes")
 }
 
-fn save_checkpoint(ac: &TeacherAc, ckpts: &Checkpoints, iteration: u64) -> Result<(), String> {
+fn save_checkpoint(
+    ac: &TeacherAc,
+    amp: &Amp,
+    ckpts: &Checkpoints,
+    iteration: u64,
+) -> Result<(), String> {
     let model = ac.model.as_ref().expect("model present between updates");
     let weights = ahc_nn::checkpoint::to_bytes(model)?;
     ckpts
@@ -349,6 +376,14 @@ fn save_checkpoint(ac: &TeacherAc, ckpts: &Checkpoints, iteration: u64) -> Resul
                 ("actor_norm.json", norm_bytes(&ac.actor_norm)),
                 ("critic_norm.json", norm_bytes(&ac.critic_norm)),
                 ("iteration.txt", iteration.to_string().into_bytes()),
+                (
+                    "discriminator.safetensors",
+                    ahc_nn::checkpoint::to_bytes(
+                        amp.disc.as_ref().expect("discriminator present"),
+                    )?,
+                ),
+                ("discriminator_optimizer.bpk", amp.optimizer_bytes()?),
+                ("amp_norm.json", norm_bytes(&amp.norm)),
             ],
         )
         .map_err(|e| e.to_string())?;
@@ -356,7 +391,7 @@ fn save_checkpoint(ac: &TeacherAc, ckpts: &Checkpoints, iteration: u64) -> Resul
 }
 
 /// Restores weights and normalizers from a checkpoint folder; errors name the file.
-pub fn load_checkpoint(ac: &mut TeacherAc, dir: &Path) -> Result<(), String> {
+pub fn load_checkpoint(ac: &mut TeacherAc, amp: &mut Amp, dir: &Path) -> Result<(), String> {
     let path = dir.join("model.safetensors");
     let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let model = ac.model.take().expect("model present");
@@ -373,9 +408,16 @@ pub fn load_checkpoint(ac: &mut TeacherAc, dir: &Path) -> Result<(), String> {
                 opt_path.display()
             )
         })?;
+    let disc_path = dir.join("discriminator.safetensors");
+    let bytes = std::fs::read(&disc_path).map_err(|e| format!("{}: {e}", disc_path.display()))?;
+    let disc = amp.disc.take().expect("discriminator present");
+    amp.disc =
+        Some(ahc_nn::checkpoint::from_bytes(disc, bytes, &disc_path).map_err(|e| e.to_string())?);
+    amp.load_optimizer(&dir.join("discriminator_optimizer.bpk"))?;
     for (name, norm) in [
         ("actor_norm.json", &mut ac.actor_norm),
         ("critic_norm.json", &mut ac.critic_norm),
+        ("amp_norm.json", &mut amp.norm),
     ] {
         let p = dir.join(name);
         let text = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
@@ -384,5 +426,6 @@ pub fn load_checkpoint(ac: &mut TeacherAc, dir: &Path) -> Result<(), String> {
         *norm =
             RunningNorm::from_vec(norm.dim, &state).map_err(|e| format!("{}: {e}", p.display()))?;
     }
+    ac.sync_pending_norms();
     Ok(())
 }
