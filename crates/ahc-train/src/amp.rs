@@ -79,6 +79,8 @@ pub struct AmpStats {
 pub struct Amp {
     pub cfg: AmpConfig,
     pub disc: Option<Discriminator>,
+    /// Inference copy (no autodiff) for scoring every step; refreshed after each update.
+    scorer: Discriminator,
     optim: ModuleOptimizer,
     data: MotionDataset,
     /// Shared by reference and policy windows.
@@ -103,8 +105,10 @@ impl Amp {
         }
         let data = MotionDataset::at_policy_rate(clips).map_err(|e| e.to_string())?;
         let dev = ahc_nn::autodiff_device();
+        let disc = Discriminator::new(net, AMP_WINDOW * NUM_JOINTS, &dev);
         Ok(Self {
-            disc: Some(Discriminator::new(net, AMP_WINDOW * NUM_JOINTS, &dev)),
+            scorer: disc.valid(),
+            disc: Some(disc),
             optim: AdamConfig::new().init(),
             data,
             norm: RunningNorm::new(AMP_WINDOW * NUM_JOINTS),
@@ -113,6 +117,11 @@ impl Amp {
             style_count: 0,
             cfg,
         })
+    }
+
+    /// Makes the scoring copy equal to the trained discriminator (after an update or a load).
+    pub fn refresh_scorer(&mut self) {
+        self.scorer = self.disc.as_ref().expect("discriminator present").valid();
     }
 
     /// The discriminator optimizer's state, for checkpoints.
@@ -144,8 +153,10 @@ impl Amp {
         let b = windows.len() / (AMP_WINDOW * NUM_JOINTS);
         let mut x = windows.to_vec();
         self.norm.normalize(&mut x);
-        let d = self.disc.as_ref().expect("discriminator present").valid();
-        vals(d.forward(t2(&x, b, AMP_WINDOW * NUM_JOINTS, &ahc_nn::device())))
+        vals(
+            self.scorer
+                .forward(t2(&x, b, AMP_WINDOW * NUM_JOINTS, &ahc_nn::device())),
+        )
     }
 
     /// Trains the discriminator on the windows collected since the last call.
@@ -202,6 +213,7 @@ impl Amp {
         st.d_reference /= k;
         st.d_policy /= k;
         self.collected.clear();
+        self.refresh_scorer();
         Ok(st)
     }
 }

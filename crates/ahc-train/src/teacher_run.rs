@@ -414,6 +414,7 @@ pub fn load_checkpoint(ac: &mut TeacherAc, amp: &mut Amp, dir: &Path) -> Result<
     amp.disc =
         Some(ahc_nn::checkpoint::from_bytes(disc, bytes, &disc_path).map_err(|e| e.to_string())?);
     amp.load_optimizer(&dir.join("discriminator_optimizer.bpk"))?;
+    amp.refresh_scorer();
     for (name, norm) in [
         ("actor_norm.json", &mut ac.actor_norm),
         ("critic_norm.json", &mut ac.critic_norm),
