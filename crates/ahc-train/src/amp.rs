@@ -225,6 +225,11 @@ pub struct AmpEnv {
     group: usize,
     rings: Vec<VecDeque<[f32; NUM_JOINTS]>>,
     rewards: Vec<f32>,
+    /// Reward groups of the task (fixed).
+    groups: usize,
+    /// Per-step scratch, kept to avoid allocating in the step loop.
+    windows: Vec<f32>,
+    live: Vec<usize>,
 }
 
 impl AmpEnv {
@@ -251,6 +256,9 @@ impl AmpEnv {
             group,
             rings: vec![VecDeque::with_capacity(AMP_WINDOW); n],
             rewards: Vec::new(),
+            groups: groups.len(),
+            windows: Vec::with_capacity(n * AMP_WINDOW * NUM_JOINTS),
+            live: Vec::with_capacity(n),
         };
         for i in 0..n {
             env.restart_ring(i);
@@ -299,10 +307,11 @@ impl VecEnvironment for AmpEnv {
     fn step(&mut self, actions: &[f32]) -> Result<(), String> {
         self.inner.step(actions)?;
         let n = self.num_envs();
-        let g = self.inner.group_names().len();
-        let w = AMP_WINDOW * NUM_JOINTS;
-        let mut windows = Vec::with_capacity(n * w);
-        let mut live = Vec::with_capacity(n);
+        let g = self.groups;
+        let mut windows = std::mem::take(&mut self.windows);
+        let mut live = std::mem::take(&mut self.live);
+        windows.clear();
+        live.clear();
         for i in 0..n {
             if self.inner.terminated()[i] || self.inner.truncated()[i] {
                 self.restart_ring(i);
@@ -329,6 +338,8 @@ impl VecEnvironment for AmpEnv {
             self.amp.style_count += live.len();
             self.amp.collected.extend_from_slice(&windows);
         }
+        self.windows = windows;
+        self.live = live;
         Ok(())
     }
     fn actor_obs(&self) -> &[f32] {

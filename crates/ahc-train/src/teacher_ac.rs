@@ -181,11 +181,11 @@ impl ActorCritic for TeacherAc {
         let mut c = critic_obs.to_vec();
         self.critic_norm.normalize(&mut c);
         let dev = ahc_nn::device();
-        let m = self
-            .inference
-            .clone()
-            .unwrap_or_else(|| self.model().valid());
-        vals(m.critics.forward(t2(&c, n, self.critic_dim, &dev)))
+        let x = t2(&c, n, self.critic_dim, &dev);
+        match &self.inference {
+            Some(m) => vals(m.critics.forward(x)),
+            None => vals(self.model().valid().critics.forward(x)),
+        }
     }
 
     fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
