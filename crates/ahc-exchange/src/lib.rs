@@ -1,0 +1,1 @@
+//! Parameter and gradient exchange between task workers (threads or MPI ranks).

@@ -1,0 +1,1 @@
+//! Unitree G1 low-level bridge (DDS), deployment state machine and safety checks.

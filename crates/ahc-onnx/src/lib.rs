@@ -1,0 +1,1 @@
+//! The deployable actor as plain data: reference forward pass and ONNX export.

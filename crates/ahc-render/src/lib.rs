@@ -1,0 +1,1 @@
+//! Headless offscreen rendering and video encoding.
