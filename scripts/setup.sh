@@ -29,6 +29,13 @@ ok() {
     && [ -f "$PY/mjlab/asset_zoo/robots/unitree_g1/xmls/g1.xml" ]
 }
 
+# System packages and other project-local wheels, each with its own idempotent script:
+# OpenMPI (ahc-exchange's mpi feature), EGL/Mesa and ffmpeg (ahc-render), Cyclone DDS for
+# the G1 bridge's loopback peer (ahc-g1).
+for part in setup-mpi setup-render setup-dds; do
+  if [ $check_only = 1 ]; then "$ROOT/scripts/$part.sh" --check; else "$ROOT/scripts/$part.sh"; fi
+done
+
 if ok; then
   [ $check_only = 1 ] && say "ok ($WANT in $DEPS)"
   exit 0

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::command::CommandConfig;
 use crate::error::EnvError;
+use crate::eval_scene::EvalSceneConfig;
 use crate::obs::{ObsNoise, ObsScales};
 use crate::randomization::RandomizationConfig;
 use crate::terms::recover::RecoverTermParams;
@@ -34,6 +35,9 @@ pub enum SceneKind {
     Plane,
     /// The terrain grid with its curriculum (fine-tuning).
     Grid,
+    /// One of the paper's four evaluation patches (`EnvConfig::eval` says which); one episode
+    /// per env, no reset.
+    Eval,
 }
 
 /// Settings of the walking task.
@@ -170,6 +174,9 @@ pub struct EnvConfig {
     pub sim: SimConfig,
     /// Used when `scene = "grid"`.
     pub terrain: TerrainGridConfig,
+    /// Required when `scene = "eval"`: the patch and protocol (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eval: Option<EvalSceneConfig>,
     /// Steps of observation history for the teachers' encoder (paper: 10).
     pub history_len: usize,
     pub obs_scales: ObsScales,
@@ -194,6 +201,7 @@ impl Default for EnvConfig {
             scene: SceneKind::Plane,
             sim: SimConfig::default(),
             terrain: TerrainGridConfig::default(),
+            eval: None,
             history_len: 10,
             obs_scales: ObsScales::default(),
             obs_noise: ObsNoise::default(),
@@ -225,6 +233,17 @@ impl EnvConfig {
         }
     }
 
+    /// An evaluation scene: the task of `scene.task` (walk or recover) with its paper defaults,
+    /// on `scene.patch`.
+    pub fn eval(scene: EvalSceneConfig) -> Self {
+        let task = scene.env_task();
+        Self {
+            scene: SceneKind::Eval,
+            eval: Some(scene),
+            ..Self::for_task(task)
+        }
+    }
+
     pub fn for_task(task: TaskKind) -> Self {
         match task {
             TaskKind::Walk => Self::walk(),
@@ -245,6 +264,23 @@ impl EnvConfig {
         self.sim.validate()?;
         if self.scene == SceneKind::Grid {
             self.terrain.validate()?;
+        }
+        if self.scene == SceneKind::Eval {
+            let Some(eval) = &self.eval else {
+                return Err(EnvError::config(
+                    "eval",
+                    "(missing)",
+                    "scene = \"eval\" needs an [eval] section (patch, task)",
+                ));
+            };
+            eval.validate(self.task)?;
+            if self.recover.force_curriculum.enabled {
+                return Err(EnvError::config(
+                    "recover.force_curriculum.enabled",
+                    true,
+                    "must be false in the eval scene (no help in an evaluation)",
+                ));
+            }
         }
         self.command.validate()?;
         let max_delay_ms =

@@ -4,6 +4,8 @@
 //!   observations, rewards per group, terminated / truncated, episode sums per term).
 //! - [`slot`]: one env: command, actions, feet, episode clock, randomization, history.
 //! - [`config`]: [`EnvConfig`] with the walk and recover presets.
+//! - [`eval_scene`]: [`EvalSceneConfig`], the paper's evaluation patches as a scene (one
+//!   episode per env, forward speed command fixed per episode).
 //! - [`obs`]: the 69-dim proprioception and the privileged observation; [`history`]: the
 //!   10-step history.
 //! - [`command`]: velocity commands; [`randomization`]: the paper's 12 randomization terms.
@@ -15,6 +17,7 @@ pub mod command;
 pub mod config;
 pub mod context;
 pub mod error;
+pub mod eval_scene;
 pub mod history;
 pub mod obs;
 pub mod randomization;
@@ -27,5 +30,6 @@ pub mod vec_env;
 pub use config::{EnvConfig, SceneKind, TaskKind};
 pub use context::{FeetState, RobotInfo, StepContext};
 pub use error::EnvError;
+pub use eval_scene::EvalSceneConfig;
 pub use term::{Combine, RewardGroup, Term, TermEntry};
 pub use vec_env::{EpisodeStats, VecEnv};

@@ -12,6 +12,7 @@ use rand::Rng;
 
 use crate::config::{EnvConfig, SceneKind, TaskKind};
 use crate::context::{FeetState, RobotInfo, StepContext};
+use crate::eval_scene::EvalSceneConfig;
 use crate::history::History;
 use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM, PrivilegedInfo, write_privileged, write_proprio};
 use crate::randomization::EpisodeRandomization;
@@ -97,6 +98,8 @@ pub struct Slot {
     pub finished: Option<FinishedEpisode>,
     /// Upward force on the base this step [N] (force curriculum).
     pub lift_force: f64,
+    /// Eval scene: the episode is over and the env is no longer stepped.
+    pub halted: bool,
 }
 
 impl Slot {
@@ -137,6 +140,7 @@ impl Slot {
             truncated: false,
             finished: None,
             lift_force: 0.0,
+            halted: false,
         };
         slot.reset(sh);
         slot
@@ -176,9 +180,13 @@ impl Slot {
 
         let q: [f64; NUM_JOINTS] =
             std::array::from_fn(|i| sh.robot.default_q[i] * r.init_scale[i] + r.init_offset[i]);
-        let yaw = self
-            .rng
-            .random_range(-std::f64::consts::PI..std::f64::consts::PI);
+        // The eval scene starts every env facing +x (the crossing direction).
+        let yaw = if Self::eval_scene(sh).is_some() {
+            0.0
+        } else {
+            self.rng
+                .random_range(-std::f64::consts::PI..std::f64::consts::PI)
+        };
         let yaw_q = quat_from_axis_angle([0.0, 0.0, 1.0], yaw);
         let ground = self.origin[2];
         let start = match cfg.task {
@@ -214,10 +222,13 @@ impl Slot {
         self.sim.reset(&start);
         self.randomization = Some(r);
         self.start_xy = [start.base_pos[0], start.base_pos[1]];
-        self.command = match cfg.task {
-            TaskKind::Walk => cfg.command.sample(&mut self.rng),
-            TaskKind::Recover => [0.0; 3],
+        self.command = match (cfg.task, Self::eval_scene(sh)) {
+            (TaskKind::Walk, Some(e)) => e.sample_command(&mut self.rng),
+            (TaskKind::Walk, None) => cfg.command.sample(&mut self.rng),
+            (TaskKind::Recover, _) => [0.0; 3],
         };
+        self.halted = false;
+        self.finished = None;
         self.command_timer = 0.0;
         self.push_timer = 0.0;
         self.action = [0.0; NUM_JOINTS];
@@ -324,7 +335,8 @@ impl Slot {
             // The VecEnv may move the origin (curriculum) before calling `reset`.
             return;
         }
-        if cfg.task == TaskKind::Walk {
+        // The eval scene keeps the episode's command.
+        if cfg.task == TaskKind::Walk && Self::eval_scene(sh).is_none() {
             self.command_timer += dt;
             if self.command_timer >= cfg.command.resample_interval {
                 self.command_timer = 0.0;
@@ -339,6 +351,7 @@ impl Slot {
     fn failed(&self, sh: &Shared, ctx: &StepContext<'_>) -> bool {
         let s = ctx.s;
         match sh.cfg.task {
+            TaskKind::Walk if Self::eval_scene(sh).is_some_and(|e| !e.fall_terminates) => false,
             TaskKind::Walk => {
                 let w = &sh.cfg.walk;
                 ctx.base_height < w.min_base_height
@@ -441,6 +454,33 @@ impl Slot {
     pub fn distance_from_start(&self) -> f64 {
         let p = self.sim.state().base_pos;
         ((p[0] - self.start_xy[0]).powi(2) + (p[1] - self.start_xy[1]).powi(2)).sqrt()
+    }
+
+    /// Puts the robot into `state` now, keeping the episode (clock, command, actions, history):
+    /// a teleport for tests and scripted evaluations. The observation is rewritten at the next
+    /// step.
+    pub fn place(&mut self, state: &ResetState) {
+        self.sim.reset(state);
+    }
+
+    /// Base height above the ground under the base [m].
+    pub fn base_height(&self, sh: &Shared) -> f64 {
+        let p = self.sim.state().base_pos;
+        p[2] - sh.ground(p[0], p[1])
+    }
+
+    /// Head height above the ground under the base [m] (what the recover task's terms see).
+    pub fn head_height(&self, sh: &Shared) -> f64 {
+        let s = self.sim.state();
+        s.head_height - sh.ground(s.base_pos[0], s.base_pos[1])
+    }
+
+    /// The eval scene's settings, when the scene is the eval scene.
+    pub fn eval_scene(sh: &Shared) -> Option<&EvalSceneConfig> {
+        match sh.cfg.scene {
+            SceneKind::Eval => sh.cfg.eval.as_ref(),
+            _ => None,
+        }
     }
 
     /// Whether the scene is the terrain grid.

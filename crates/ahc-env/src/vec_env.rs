@@ -12,12 +12,20 @@
 //! Envs that end an episode are reset inside `step`; the observations returned are the new
 //! episode's first ones (rsl_rl's convention: the value at a time-out is bootstrapped from the
 //! next observation). Finished episodes are summarized by [`VecEnv::drain_episodes`].
+//!
+//! The eval scene (`SceneKind::Eval`) is the exception: an env runs one episode. When it ends
+//! (or [`VecEnv::halt`] ends it) the env is halted: no longer stepped (its actions are ignored),
+//! its outputs and flags stay those of its last step, until [`VecEnv::reset_all`].
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use ahc_sim::ResetState;
 use ahc_sim::{Ground, NUM_JOINTS, build_g1};
-use ahc_terrain::{LevelMove, TerrainCurriculum, build_grid, legged_gym_move};
+use ahc_terrain::{
+    EVAL_KINDS, LevelMove, Patch, Terrain, TerrainCurriculum, build_eval, build_grid,
+    legged_gym_move,
+};
 use rayon::prelude::*;
 
 use crate::config::{EnvConfig, SceneKind, TaskKind};
@@ -54,6 +62,8 @@ pub struct VecEnv {
     slots: Vec<Slot>,
     pool: Option<rayon::ThreadPool>,
     curriculum: Option<TerrainCurriculum>,
+    /// The eval scene's patch.
+    eval_patch: Option<Patch>,
     pub obs: Vec<f32>,
     pub history: Vec<f32>,
     pub privileged: Vec<f32>,
@@ -78,8 +88,30 @@ impl VecEnv {
             return Err(EnvError::Argument("num_envs must be >= 1".into()));
         }
         let terms = TermSet::build(&cfg)?;
+        let mut eval_patch = None;
         let (g1, terrain, curriculum) = match cfg.scene {
             SceneKind::Plane => (build_g1(&cfg.sim, Ground::Plane)?, None, None),
+            SceneKind::Eval => {
+                let e = cfg
+                    .eval
+                    .as_ref()
+                    .expect("validated: the eval scene has its config");
+                let t = build_eval(&e.terrain, e.task, seed)?;
+                let patch = t
+                    .patches
+                    .iter()
+                    .find(|p| p.kind == e.patch)
+                    .ok_or_else(|| {
+                        EnvError::config(
+                            "eval.patch",
+                            e.patch,
+                            &format!("is not one of the evaluation patches {EVAL_KINDS:?}"),
+                        )
+                    })?;
+                eval_patch = Some(patch.clone());
+                let g1 = build_g1(&cfg.sim, Ground::Terrain(&t.field))?;
+                (g1, Some(Arc::new(t)), None)
+            }
             SceneKind::Grid => {
                 let t = build_grid(&cfg.terrain, seed)?;
                 let g1 = build_g1(&cfg.sim, Ground::Terrain(&t.field))?;
@@ -148,8 +180,9 @@ impl VecEnv {
             ),
         };
         let origin = |i: usize| -> [f64; 3] {
-            match (&curriculum, &shared.terrain) {
-                (Some(c), Some(t)) => t.env_origin(c.level(i), c.column(i)).map(f64::from),
+            match (&curriculum, &shared.terrain, &eval_patch) {
+                (Some(c), Some(t), _) => t.env_origin(c.level(i), c.column(i)).map(f64::from),
+                (_, _, Some(p)) => p.start().map(f64::from),
                 _ => [0.0; 3],
             }
         };
@@ -163,6 +196,7 @@ impl VecEnv {
             slots,
             pool,
             curriculum,
+            eval_patch,
             obs: vec![0.0; num_envs * PROPRIO_DIM],
             history: vec![0.0; num_envs * history_len * PROPRIO_DIM],
             privileged: vec![0.0; num_envs * PRIVILEGED_DIM],
@@ -225,6 +259,78 @@ impl VecEnv {
         &self.slots
     }
 
+    /// The env `i`, for scripted tests and evaluations: [`Slot::place`] teleports its robot.
+    pub fn slot_mut(&mut self, i: usize) -> Option<&mut Slot> {
+        self.slots.get_mut(i)
+    }
+
+    /// Puts env `i`'s robot into `state` now (a teleport for tests and scripted evaluations;
+    /// the episode goes on). Errors when `i` is out of range.
+    pub fn place(&mut self, i: usize, state: &ResetState) -> Result<(), EnvError> {
+        let n = self.slots.len();
+        let slot = self
+            .slots
+            .get_mut(i)
+            .ok_or_else(|| EnvError::Argument(format!("env {i} does not exist ({n} envs)")))?;
+        slot.place(state);
+        Ok(())
+    }
+
+    /// Base height above the ground under the base [m], per env (plane: base z).
+    pub fn base_heights(&self) -> Vec<f32> {
+        self.slots
+            .iter()
+            .map(|s| s.base_height(&self.shared) as f32)
+            .collect()
+    }
+
+    /// Head height above the ground under the base [m], per env (the recover task's measure).
+    pub fn head_heights(&self) -> Vec<f32> {
+        self.slots
+            .iter()
+            .map(|s| s.head_height(&self.shared) as f32)
+            .collect()
+    }
+
+    /// Ground height at world `(x, y)` [m] (0 on the plane).
+    pub fn ground_height(&self, x: f64, y: f64) -> f64 {
+        self.shared.ground(x, y)
+    }
+
+    /// The terrain (grid and eval scenes).
+    pub fn terrain(&self) -> Option<&Terrain> {
+        self.shared.terrain.as_deref()
+    }
+
+    /// The patch every env starts on (eval scene).
+    pub fn eval_patch(&self) -> Option<&Patch> {
+        self.eval_patch.as_ref()
+    }
+
+    /// Eval scene: whether env `i` is halted (its one episode is over); false for other scenes
+    /// and out-of-range `i`.
+    pub fn is_halted(&self, i: usize) -> bool {
+        self.slots.get(i).is_some_and(|s| s.halted)
+    }
+
+    /// Eval scene: ends env `i`'s episode now (the evaluation decided it); the env is no
+    /// longer stepped and no episode is recorded for it. Errors outside the eval scene or
+    /// when `i` is out of range.
+    pub fn halt(&mut self, i: usize) -> Result<(), EnvError> {
+        if self.shared.cfg.scene != SceneKind::Eval {
+            return Err(EnvError::Argument(
+                "halt is for the eval scene (other scenes reset their envs)".into(),
+            ));
+        }
+        let n = self.slots.len();
+        let slot = self
+            .slots
+            .get_mut(i)
+            .ok_or_else(|| EnvError::Argument(format!("env {i} does not exist ({n} envs)")))?;
+        slot.halted = true;
+        Ok(())
+    }
+
     /// Current upward force of the force curriculum [N].
     pub fn lift_force(&self) -> f64 {
         self.lift_force
@@ -248,6 +354,9 @@ impl VecEnv {
         let lift = self.lift_force;
         let sh = &self.shared;
         let step = |s: &mut Slot| {
+            if s.halted {
+                return;
+            }
             s.lift_force = lift;
             s.step(
                 sh,
@@ -286,6 +395,17 @@ impl VecEnv {
             return;
         }
         let cfg = &self.shared.cfg;
+        if cfg.scene == SceneKind::Eval {
+            // One episode per env: record it and halt the env instead of resetting it.
+            for &i in &done {
+                let slot = &mut self.slots[i];
+                if !slot.halted {
+                    slot.halted = true;
+                    self.finished.push(slot.finished.clone().expect("done"));
+                }
+            }
+            return;
+        }
         if let (Some(cur), Some(t)) = (&mut self.curriculum, &self.shared.terrain) {
             for &i in &done {
                 let ep = self.slots[i].finished.as_ref().expect("done");

@@ -17,6 +17,7 @@
 //! - [`normalizer`]: [`RunningNorm`], f64 running mean / variance with clip.
 //! - [`checkpoint`]: [`save`] / [`load`] any module as safetensors, atomically, with errors
 //!   naming the tensor and shapes.
+//! - [`flat`]: parameters and gradients as one flat vector (exchange, PCGrad, broadcast).
 //! - [`error`]: the error enum, [`NnError`].
 //!
 //! Training (burn 0.22): build the module on [`autodiff_device()`], compute a loss `[1]`,
@@ -32,6 +33,7 @@ pub mod config;
 pub mod critic;
 pub mod discriminator;
 pub mod error;
+pub mod flat;
 pub mod gaussian;
 pub mod mlp;
 pub mod moe;

@@ -3,11 +3,22 @@
 //! - [`amp`]: the AMP discriminator in the loop and the env wrapper that adds the style reward.
 //! - [`teacher_ac`]: the stage-1 teacher (history encoder, actor, one critic per reward group) as
 //!   a PPO `ActorCritic`.
+//! - [`teacher_policy`]: a trained teacher loaded for inference.
 //! - [`teacher_run`]: `ahc train`: presets, overrides, the run directory, metrics, checkpoints,
 //!   resume.
+//! - [`distill`], [`distill_config`], [`distill_loss`]: `ahc distill`, DAgger from the two
+//!   teachers into the MoE student.
+//! - [`run_setup`]: creating or reopening a run directory (shared by every stage).
+//! - [`student`]: the MoE student actor (proprioception only).
 //! - [`tensors`]: slices in and out of tensors.
 
 pub mod amp;
+pub mod distill;
+pub mod distill_config;
+pub mod distill_loss;
+pub mod run_setup;
+pub mod student;
 pub mod teacher_ac;
+pub mod teacher_policy;
 pub mod teacher_run;
 pub mod tensors;

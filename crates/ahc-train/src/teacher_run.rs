@@ -10,18 +10,18 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use ahc_env::{EnvConfig, TaskKind, VecEnv};
-use ahc_nn::{NetConfig, RunningNorm};
+use ahc_nn::NetConfig;
 use ahc_rl::env::VecEnvironment;
 use ahc_rl::ppo::{Ppo, PpoConfig};
 use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
 use ahc_run::metrics::Metrics;
 use ahc_run::progress::Progress;
-use ahc_run::run_dir::{RunDir, RunMeta, git_state};
 use burn::optim::AdamConfig;
 use serde::{Deserialize, Serialize};
 
 use crate::amp::{Amp, AmpConfig, AmpEnv};
+use crate::run_setup::{norm_bytes, open_run, read_norm};
 use crate::teacher_ac::{TeacherAc, teacher};
 
 /// Everything a teacher run needs; written to `config.toml` in the run directory.
@@ -128,7 +128,10 @@ impl TrainConfig {
 
 /// Applies `key=value` overrides (dotted keys, TOML values: `ppo.learning_rate=3e-4`,
 /// `env.walk.scales.collision=0`, `num_envs=128`) to a config; errors name the key.
-pub fn apply_overrides(cfg: &TrainConfig, sets: &[String]) -> Result<TrainConfig, String> {
+pub fn apply_overrides<C>(cfg: &C, sets: &[String]) -> Result<C, String>
+where
+    C: Serialize + serde::de::DeserializeOwned,
+{
     let mut value = toml::Value::try_from(cfg).map_err(|e| e.to_string())?;
     for s in sets {
         let (key, raw) = s
@@ -189,38 +192,7 @@ pub fn train_until(
 ) -> Result<RunSummary, String> {
     let wall_start = std::time::Instant::now();
     cfg.validate()?;
-    let (run, start) = if resume {
-        let (run, text, _) = RunDir::open(out).map_err(|e| e.to_string())?;
-        let saved: TrainConfig =
-            toml::from_str(&text).map_err(|e| format!("{}/config.toml: {e}", out.display()))?;
-        if saved != cfg {
-            return Err(format!(
-                "{}: resume uses the run's own config.toml; drop --config/--set when resuming",
-                out.display()
-            ));
-        }
-        let start = Checkpoints::new(out, 0).latest().map_or(0, |(it, _)| it);
-        (run, start)
-    } else {
-        let (git_commit, git_dirty) = git_state(&ahc_sim::paths::repo_root());
-        let meta = RunMeta {
-            seed: cfg.seed,
-            command,
-            git_commit,
-            git_dirty,
-            ahc_version: env!("CARGO_PKG_VERSION").into(),
-            mujoco_version: "3.17.0".into(),
-            started_unix: std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_secs()),
-            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
-        };
-        let text = toml::to_string(&cfg).map_err(|e| e.to_string())?;
-        (
-            RunDir::create(out, &text, &meta).map_err(|e| e.to_string())?,
-            0,
-        )
-    };
+    let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
 
     let vec_env = VecEnv::new(cfg.env.clone(), cfg.num_envs, cfg.threads, cfg.seed)
         .map_err(|e| e.to_string())?;
@@ -349,10 +321,6 @@ pub fn train_until(
     Ok(summary)
 }
 
-fn norm_bytes(n: &RunningNorm) -> Vec<u8> {
-    serde_json::to_vec(&n.to_vec()).expect("f64 vector serializes")
-}
-
 fn save_checkpoint(
     ac: &TeacherAc,
     amp: &Amp,
@@ -420,12 +388,7 @@ pub fn load_checkpoint(ac: &mut TeacherAc, amp: &mut Amp, dir: &Path) -> Result<
         ("critic_norm.json", &mut ac.critic_norm),
         ("amp_norm.json", &mut amp.norm),
     ] {
-        let p = dir.join(name);
-        let text = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        let state: Vec<f64> =
-            serde_json::from_slice(&text).map_err(|e| format!("{}: {e}", p.display()))?;
-        *norm =
-            RunningNorm::from_vec(norm.dim, &state).map_err(|e| format!("{}: {e}", p.display()))?;
+        *norm = read_norm(dir, name, norm.dim)?;
     }
     ac.sync_pending_norms();
     Ok(())

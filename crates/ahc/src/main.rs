@@ -28,8 +28,12 @@ enum Command {
     Env(cmd::env::Args),
     /// Train a stage-1 teacher (walk or recover) with PPO into a run directory.
     Train(cmd::train::Args),
+    /// Stage 2a: DAgger from the walking and recovery teachers into the MoE student.
+    Distill(cmd::distill::Args),
     /// Reference clips for AMP: generate the built-in library, check and plot a clip.
     Motion(cmd::motion::Args),
+    /// PNG charts and a Markdown summary of a run's metrics (returns, value losses, ...).
+    Report(cmd::report::Args),
     /// Benchmarks that print comparable ratios.
     Bench(cmd::bench::Args),
 }
@@ -46,6 +50,8 @@ fn main() {
         Command::Train(a) => cmd::train::run(a),
         Command::Motion(a) => cmd::motion::run(a),
         Command::Bench(a) => cmd::bench::run(a),
+        Command::Distill(a) => cmd::distill::run(a),
+        Command::Report(a) => cmd::report::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

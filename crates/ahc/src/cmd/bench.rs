@@ -113,6 +113,10 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
         "  the whole curve: {} (column {key})",
         out.join("metrics.csv").display()
     );
+    let report = ahc_report::run_report::write(&out, &out.join("report"))?;
+    for chart in &report.charts {
+        println!("  chart: {}", chart.display());
+    }
     Ok(())
 }
 

@@ -1,7 +1,9 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod distill;
 pub mod env;
 pub mod motion;
+pub mod report;
 pub mod robot;
 pub mod rollout;
 pub mod terrain;

@@ -62,13 +62,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let base = match &a.config {
         Some(p) => crate::io::read_toml::<TrainConfig>(p)?,
-        None => TrainConfig::preset(
-            task,
-            match a.preset {
-                PresetArg::Cpu => Preset::Cpu,
-                PresetArg::Paper => Preset::Paper,
-            },
-        ),
+        None => TrainConfig::preset(task, a.preset.into()),
     };
     let mut sets = a.sets.clone();
     if let Some(n) = a.iterations {
@@ -97,4 +91,13 @@ pub fn run(a: Args) -> Result<()> {
         fmt(&s.last_reward)
     );
     Ok(())
+}
+
+impl From<PresetArg> for Preset {
+    fn from(p: PresetArg) -> Self {
+        match p {
+            PresetArg::Cpu => Preset::Cpu,
+            PresetArg::Paper => Preset::Paper,
+        }
+    }
 }

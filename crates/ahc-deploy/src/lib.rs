@@ -1,0 +1,1 @@
+//! Deployment: policy bundle, runtime, sim-to-sim, G1 adapter.

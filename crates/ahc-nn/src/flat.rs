@@ -1,0 +1,181 @@
+//! A module's float parameters and their gradients as one flat `Vec<f32>`, in the module's
+//! visiting order (the same order for every copy of the same architecture): what the
+//! fine-tuning workers exchange, project (PCGrad) and broadcast.
+
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::optim::GradientsParams;
+use burn::prelude::*;
+
+struct Collect {
+    out: Vec<f32>,
+}
+
+impl ModuleVisitor for Collect {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let data = param.val().into_data();
+        self.out.extend(data.iter::<f32>());
+    }
+}
+
+/// The parameters, flattened.
+pub fn flat_params<M: Module>(module: &M) -> Vec<f32> {
+    let mut c = Collect { out: Vec::new() };
+    module.visit(&mut c);
+    c.out
+}
+
+/// Number of float parameters.
+pub fn num_params<M: Module>(module: &M) -> usize {
+    struct Count(usize);
+    impl ModuleVisitor for Count {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            self.0 += param.val().shape().num_elements();
+        }
+    }
+    let mut c = Count(0);
+    module.visit(&mut c);
+    c.0
+}
+
+struct Assign<'a> {
+    flat: &'a [f32],
+    at: usize,
+}
+
+impl ModuleMapper for Assign<'_> {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        param.map(|t| {
+            let shape = t.shape();
+            let n = shape.num_elements();
+            let values = self.flat[self.at..self.at + n].to_vec();
+            self.at += n;
+            let grad = t.is_require_grad();
+            let fresh = Tensor::<D>::from_data(TensorData::new(values, shape), &t.device());
+            if grad { fresh.require_grad() } else { fresh }
+        })
+    }
+}
+
+/// The module with its parameters replaced by `flat` (same ids, devices and gradient settings).
+///
+/// # Errors
+/// When `flat` does not have exactly [`num_params`] values.
+pub fn set_flat_params<M: Module>(module: M, flat: &[f32]) -> Result<M, String> {
+    let want = num_params(&module);
+    if flat.len() != want {
+        return Err(format!(
+            "set_flat_params: {} values for a module of {want} parameters",
+            flat.len()
+        ));
+    }
+    let mut a = Assign { flat, at: 0 };
+    Ok(module.map(&mut a))
+}
+
+struct CollectGrads<'a> {
+    grads: &'a GradientsParams,
+    out: Vec<f32>,
+}
+
+impl ModuleVisitor for CollectGrads<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        match self.grads.get::<D>(param.id) {
+            Some(g) => self.out.extend(g.into_data().iter::<f32>()),
+            None => {
+                let n = param.val().shape().num_elements();
+                self.out.extend(std::iter::repeat_n(0.0, n));
+            }
+        }
+    }
+}
+
+/// The gradient of every parameter of `module`, flattened (zeros where a parameter got none).
+pub fn flat_grads<M: Module>(module: &M, grads: &GradientsParams) -> Vec<f32> {
+    let mut c = CollectGrads {
+        grads,
+        out: Vec::new(),
+    };
+    module.visit(&mut c);
+    c.out
+}
+
+struct Replace<'a> {
+    grads: &'a mut GradientsParams,
+    flat: &'a [f32],
+    at: usize,
+}
+
+impl ModuleVisitor for Replace<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let shape = param.val().shape();
+        let n = shape.num_elements();
+        let values = self.flat[self.at..self.at + n].to_vec();
+        self.at += n;
+        if let Some(old) = self.grads.remove::<D>(param.id) {
+            let dev = old.device();
+            self.grads.register::<D>(
+                param.id,
+                Tensor::<D>::from_data(TensorData::new(values, shape), &dev),
+            );
+        }
+    }
+}
+
+/// Overwrites the gradients in `grads` (as `GradientsParams::from_grads` made them for `module`)
+/// with `flat`; parameters without a gradient stay without one.
+///
+/// # Errors
+/// When `flat` does not have exactly [`num_params`] values.
+pub fn set_flat_grads<M: Module>(
+    module: &M,
+    grads: &mut GradientsParams,
+    flat: &[f32],
+) -> Result<(), String> {
+    let want = num_params(module);
+    if flat.len() != want {
+        return Err(format!(
+            "set_flat_grads: {} values for a module of {want} parameters",
+            flat.len()
+        ));
+    }
+    let mut r = Replace { grads, flat, at: 0 };
+    module.visit(&mut r);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{MoeActor, NetConfig};
+
+    #[test]
+    fn round_trip_and_gradients_in_the_same_order() {
+        let dev = crate::autodiff_device();
+        let net = NetConfig::cpu();
+        let m = MoeActor::new(&net, 7, 3, &dev);
+        let p = flat_params(&m);
+        assert_eq!(p.len(), num_params(&m));
+        let shifted: Vec<f32> = p.iter().map(|v| v + 1.0).collect();
+        let m2 = set_flat_params(m, &shifted).unwrap();
+        assert_eq!(flat_params(&m2), shifted);
+        assert!(set_flat_params(m2.clone(), &shifted[1..]).is_err());
+
+        // d(sum of log_std)/d(log_std) = 1, zero for everything else: the flat gradient is 1
+        // exactly at log_std's place in the flat parameter vector.
+        let loss = m2.log_std().sum();
+        let grads = GradientsParams::from_grads(loss.backward(), &m2);
+        let g = flat_grads(&m2, &grads);
+        assert_eq!(g.len(), shifted.len());
+        assert_eq!(g.iter().filter(|v| **v == 1.0).count(), 3);
+        assert_eq!(g.iter().filter(|v| **v != 0.0).count(), 3);
+        // The trained module is still trainable after set_flat_params.
+        let mut grads = grads;
+        let twos = vec![2.0f32; g.len()];
+        set_flat_grads(&m2, &mut grads, &twos).unwrap();
+        assert!(
+            flat_grads(&m2, &grads)
+                .iter()
+                .all(|v| *v == 0.0 || *v == 2.0)
+        );
+    }
+}

@@ -1,0 +1,137 @@
+//! The standard plots of a run directory (`ahc report RUN`): every chart whose metrics the run
+//! logged, plus `report.md` with each plotted metric's start and end (means over the first and
+//! last 10 logged iterations).
+//!
+//! Columns are matched by substring, so a fine-tuning run's per-task columns
+//! (`walk/episode_return/task`) land on the same chart as a teacher's (`episode_return/task`).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::{Chart, MetricsLog, ReportError, Series, chart::write_atomic};
+
+/// One chart of the report: the columns containing any of `patterns`.
+struct Plot {
+    file: &'static str,
+    title: &'static str,
+    y_label: &'static str,
+    patterns: &'static [&'static str],
+}
+
+const PLOTS: &[Plot] = &[
+    Plot {
+        file: "episode_return.png",
+        title: "Episode return per reward group",
+        y_label: "return per episode",
+        patterns: &["episode_return/"],
+    },
+    Plot {
+        file: "value_loss.png",
+        title: "Value loss per critic",
+        y_label: "value loss",
+        patterns: &["value_loss/"],
+    },
+    Plot {
+        file: "velocity_tracking.png",
+        title: "Velocity tracking (walk)",
+        y_label: "reward per episode",
+        patterns: &["episode_term/track_lin_vel", "episode_term/track_ang_vel"],
+    },
+    Plot {
+        file: "standing.png",
+        title: "Recovery: share of episodes standing at the end, final head height",
+        y_label: "share / m",
+        patterns: &["episode/stood_share", "episode/final_head_height"],
+    },
+    Plot {
+        file: "episode_length.png",
+        title: "Episode length",
+        y_label: "policy steps",
+        patterns: &["episode/length"],
+    },
+    Plot {
+        file: "discriminator.png",
+        title: "AMP discriminator output (reference +1, policy -1) and style reward",
+        y_label: "D(window) / reward",
+        patterns: &["amp/d_reference", "amp/d_policy", "amp/style_reward"],
+    },
+    Plot {
+        file: "gradient_cosine.png",
+        title: "Cosine similarity of the walk and recovery actor gradients",
+        y_label: "cos(g_walk, g_recover)",
+        patterns: &["pcgrad/cos"],
+    },
+    Plot {
+        file: "terrain_level.png",
+        title: "Terrain level per task",
+        y_label: "mean level",
+        patterns: &["terrain/level"],
+    },
+    Plot {
+        file: "distill_loss.png",
+        title: "Distillation loss per behavior",
+        y_label: "loss",
+        patterns: &["distill/loss"],
+    },
+    Plot {
+        file: "throughput.png",
+        title: "Throughput",
+        y_label: "env steps / s",
+        patterns: &["perf/steps_per_second"],
+    },
+];
+
+/// What [`write`] produced.
+#[derive(Debug, Default)]
+pub struct Written {
+    pub charts: Vec<PathBuf>,
+    pub markdown: PathBuf,
+}
+
+/// Mean over this many logged iterations for "start" and "end".
+pub const WINDOW: usize = 10;
+
+/// Reads `run/metrics.csv` and writes the charts and `report.md` into `out`.
+pub fn write(run: &Path, out: &Path) -> Result<Written, ReportError> {
+    let log = MetricsLog::read(&run.join("metrics.csv"))?;
+    let mut written = Written::default();
+    let mut md = format!(
+        "# Training report: {}\n\n{} iterations logged. Start / end = means over the first / last {WINDOW} logged iterations.\n\n| metric | start | end |\n|---|---|---|\n",
+        run.display(),
+        log.len()
+    );
+    for plot in PLOTS {
+        let cols: Vec<&str> = log
+            .columns
+            .iter()
+            .map(String::as_str)
+            .filter(|c| plot.patterns.iter().any(|p| c.contains(p)))
+            .collect();
+        let series: Vec<Series> = cols
+            .iter()
+            .filter_map(|c| log.series(c).map(|pts| Series::new(*c, pts)))
+            .filter(|s| !s.points.is_empty())
+            .collect();
+        if series.is_empty() {
+            continue;
+        }
+        for s in &series {
+            let start = log.window_mean(&s.name, WINDOW, false).unwrap_or(f64::NAN);
+            let end = log.window_mean(&s.name, WINDOW, true).unwrap_or(f64::NAN);
+            let _ = writeln!(md, "| `{}` | {start:.4} | {end:.4} |", s.name);
+        }
+        let mut chart = Chart::new(plot.title, "iteration", plot.y_label);
+        chart.series = series;
+        let path = out.join(plot.file);
+        chart.write_png(&path)?;
+        written.charts.push(path);
+    }
+    md.push_str("\nCharts:\n\n");
+    for c in &written.charts {
+        let name = c.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let _ = writeln!(md, "![{name}]({name})");
+    }
+    written.markdown = out.join("report.md");
+    write_atomic(&written.markdown, md.as_bytes())?;
+    Ok(written)
+}

@@ -1,0 +1,425 @@
+//! `ahc distill`: DAgger from the two teachers into the MoE student (the paper's "Behavior
+//! Distillation").
+//!
+//! Each iteration, for `steps_per_env` steps, two pools of envs (one starting standing: the
+//! walking task; one starting fallen: recovery) are driven by the student's actions. Every
+//! visited state is labelled by one teacher, chosen by the base height above the ground
+//! (`> height_threshold`: walking teacher, else recovery teacher), with that teacher's Gaussian
+//! (mean, std). Then `epochs` x `minibatches` Adam steps on
+//! `mse_coef * MSE + kl_coef * KL(pi_student || pi_teacher)` over the iteration's samples.
+//! The student sees the proprioception and its history only; teachers see their own privileged
+//! observation too.
+//!
+//! Metrics per iteration: loss (and its MSE and KL parts) per labelling behavior, the share of
+//! states each teacher labelled in each pool, the gate's mean expert weights per behavior, and
+//! each pool's episode statistics. Checkpoints: the student's weights, Adam state and
+//! normalizer; resume continues at the newest one.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use ahc_env::VecEnv;
+use ahc_rl::env::VecEnvironment;
+use ahc_rl::teacher_env::TeacherEnv;
+use ahc_run::checkpoints::Checkpoints;
+use ahc_run::metrics::Metrics;
+use ahc_run::progress::Progress;
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams};
+use rand::Rng;
+use rand::seq::SliceRandom;
+
+use crate::distill_config::DistillConfig;
+use crate::distill_loss::mse_and_kl;
+use crate::run_setup::{norm_bytes, open_run, read_norm};
+use crate::student::{Student, student_rows};
+use crate::teacher_policy::TeacherPolicy;
+use crate::tensors::{t2, vals};
+
+/// Labelling behaviors (and pools) in order.
+pub const BEHAVIORS: [&str; 2] = ["walk", "recover"];
+
+/// An iteration's labelled states.
+#[derive(Default)]
+struct Samples {
+    rows: Vec<f32>,
+    target_mean: Vec<f32>,
+    target_log_std: Vec<f32>,
+    /// Labelling behavior per sample (index into `BEHAVIORS`).
+    label: Vec<u8>,
+    /// Pool per sample.
+    pool: Vec<u8>,
+}
+
+/// Base height above the ground under it [m], per env.
+pub fn base_heights(env: &VecEnv) -> Vec<f32> {
+    env.slots()
+        .iter()
+        .map(|s| (s.sim.state().base_pos[2] - s.origin[2]) as f32)
+        .collect()
+}
+
+/// Which teacher labels each state: 0 (walk) above the threshold, else 1 (recover).
+pub fn select_teacher(heights: &[f32], threshold: f32) -> Vec<u8> {
+    heights
+        .iter()
+        .map(|&h| if h > threshold { 0 } else { 1 })
+        .collect()
+}
+
+fn gather_rows(x: &[f32], width: usize, idx: &[usize]) -> Vec<f32> {
+    let mut out = Vec::with_capacity(idx.len() * width);
+    for &i in idx {
+        out.extend_from_slice(&x[i * width..(i + 1) * width]);
+    }
+    out
+}
+
+/// What a finished (or interrupted) distillation reports.
+#[derive(Clone, Debug, Default)]
+pub struct DistillSummary {
+    pub iterations_done: u64,
+    /// Mean loss over both behaviors, first and last iteration.
+    pub first_loss: f64,
+    pub last_loss: f64,
+    pub run_dir: PathBuf,
+}
+
+/// Distills into `out` (new run) or continues it (`resume`); stops after the first iteration
+/// that ends past `max_seconds`, if given (with a checkpoint).
+pub fn distill(
+    cfg: DistillConfig,
+    out: &Path,
+    resume: bool,
+    command: Vec<String>,
+    max_seconds: Option<f64>,
+) -> Result<DistillSummary, String> {
+    let wall = std::time::Instant::now();
+    cfg.validate()?;
+    let teachers = [
+        TeacherPolicy::load(&cfg.walk_teacher)?,
+        TeacherPolicy::load(&cfg.recover_teacher)?,
+    ];
+    let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
+    let n = cfg.envs_per_behavior;
+    let mut pools = [
+        TeacherEnv::new(
+            VecEnv::new(cfg.walk_env.clone(), n, cfg.threads, cfg.seed)
+                .map_err(|e| e.to_string())?,
+        ),
+        TeacherEnv::new(
+            VecEnv::new(cfg.recover_env.clone(), n, cfg.threads, cfg.seed + 1)
+                .map_err(|e| e.to_string())?,
+        ),
+    ];
+    for (t, p) in teachers.iter().zip(&pools) {
+        if t.input_dim() != p.actor_obs_dim() {
+            return Err(format!(
+                "{}: the teacher reads {} observation values, its env gives {}",
+                t.run.display(),
+                t.input_dim(),
+                p.actor_obs_dim()
+            ));
+        }
+    }
+    let teacher_w = pools[0].actor_obs_dim();
+    let student_w = pools[0].history_dim() + pools[0].env.obs_dim();
+    let a = ahc_sim::NUM_JOINTS;
+    let mut student = Student::new(&cfg.net, student_w, a, cfg.max_grad_norm);
+    let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
+    if start > 0 {
+        let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
+        load_student(&mut student, &dir)?;
+        eprintln!("resuming {} at iteration {start}", run.path.display());
+    }
+    let mut metrics = Metrics::open(&run.path).map_err(|e| e.to_string())?;
+    let progress = Progress::new("distill", start, cfg.iterations);
+    let mut summary = DistillSummary {
+        iterations_done: start,
+        run_dir: run.path.clone(),
+        ..DistillSummary::default()
+    };
+    let k = cfg.net.moe_experts;
+    for it in start..cfg.iterations {
+        let t0 = std::time::Instant::now();
+        let mut rng = ahc_sim::rng::stream(cfg.seed, it as usize, "distill");
+        let mut s = Samples::default();
+        let mut sim_s = 0.0;
+        let log_std_s = student.log_std();
+        for _ in 0..cfg.steps_per_env {
+            for (pi, pool) in pools.iter_mut().enumerate() {
+                let obs_t = pool.actor_obs().to_vec(); // [n, teacher_w]
+                let rows = student_rows(&pool.env.history, &pool.env.obs, n); // [n, student_w]
+                student.norm.update(&rows);
+                let (mean, _) = student.infer(&rows);
+                let label = select_teacher(&base_heights(&pool.env), cfg.height_threshold);
+                let mut target = vec![0.0f32; n * a];
+                let mut target_ls = vec![0.0f32; n * a];
+                for (b, teacher) in teachers.iter().enumerate() {
+                    let idx: Vec<usize> = (0..n).filter(|&i| label[i] as usize == b).collect();
+                    if idx.is_empty() {
+                        continue;
+                    }
+                    let m = teacher.mean(&gather_rows(&obs_t, teacher_w, &idx));
+                    for (j, &i) in idx.iter().enumerate() {
+                        target[i * a..(i + 1) * a].copy_from_slice(&m[j * a..(j + 1) * a]);
+                        target_ls[i * a..(i + 1) * a].copy_from_slice(teacher.log_std());
+                    }
+                }
+                s.rows.extend_from_slice(&rows);
+                s.target_mean.extend_from_slice(&target);
+                s.target_log_std.extend_from_slice(&target_ls);
+                s.label.extend_from_slice(&label);
+                s.pool.extend(std::iter::repeat_n(pi as u8, n));
+                let mut actions = mean;
+                if cfg.sample_actions {
+                    for (j, v) in actions.iter_mut().enumerate() {
+                        *v += log_std_s[j % a].exp() * normal(&mut rng);
+                    }
+                }
+                let ts = std::time::Instant::now();
+                pool.step(&actions)?;
+                sim_s += ts.elapsed().as_secs_f64();
+            }
+        }
+        let collect_s = t0.elapsed().as_secs_f64();
+        let tu = std::time::Instant::now();
+        train(&mut student, &s, &cfg, &mut rng);
+        let update_s = tu.elapsed().as_secs_f64();
+        let st = evaluate(&mut student, &s, &cfg, k);
+
+        let mut row = BTreeMap::new();
+        for (b, name) in BEHAVIORS.iter().enumerate() {
+            row.insert(format!("distill/loss_{name}"), st.loss[b]);
+            row.insert(format!("distill/mse_{name}"), st.mse[b]);
+            row.insert(format!("distill/kl_{name}"), st.kl[b]);
+            for e in 0..k {
+                row.insert(format!("gate/{name}/expert_{e}"), st.gate[b][e]);
+            }
+            // Share of the pool's states labelled by the walking teacher.
+            let in_pool: Vec<&u8> = s
+                .label
+                .iter()
+                .zip(&s.pool)
+                .filter(|(_, p)| **p as usize == b)
+                .map(|(l, _)| l)
+                .collect();
+            let walk_share =
+                in_pool.iter().filter(|l| ***l == 0).count() as f64 / in_pool.len().max(1) as f64;
+            row.insert(format!("select/{name}_pool/walk_teacher_share"), walk_share);
+            let ep = pools[b].env.drain_episodes();
+            let nan_if_none = |v: f64| if ep.count > 0 { v } else { f64::NAN };
+            row.insert(format!("{name}_pool/episode/count"), ep.count as f64);
+            row.insert(
+                format!("{name}_pool/episode/length"),
+                nan_if_none(ep.mean_length),
+            );
+            row.insert(
+                format!("{name}_pool/episode/stood_share"),
+                nan_if_none(ep.stood_share),
+            );
+            row.insert(
+                format!("{name}_pool/episode/final_head_height"),
+                nan_if_none(ep.mean_final_head_height),
+            );
+            row.insert(
+                format!("{name}_pool/episode_term/track_lin_vel"),
+                ep.term_means
+                    .get("track_lin_vel")
+                    .copied()
+                    .unwrap_or(f64::NAN),
+            );
+        }
+        let steps = (2 * n * cfg.steps_per_env) as f64;
+        let total = t0.elapsed().as_secs_f64();
+        row.insert("perf/steps_per_second".into(), steps / total);
+        row.insert("perf/simulation_seconds".into(), sim_s);
+        row.insert("perf/inference_seconds".into(), collect_s - sim_s);
+        row.insert("perf/update_seconds".into(), update_s);
+        metrics.log(it, &row).map_err(|e| e.to_string())?;
+        let mean_loss = 0.5 * (st.loss[0] + st.loss[1]);
+        if it == start {
+            summary.first_loss = mean_loss;
+        }
+        summary.last_loss = mean_loss;
+        summary.iterations_done = it + 1;
+        progress.update(
+            it + 1,
+            &format!(
+                "loss walk {:.4} recover {:.4} | {:.0} steps/s | sim {sim_s:.1} s, inference {:.1} s, update {update_s:.1} s",
+                st.loss[0],
+                st.loss[1],
+                steps / total,
+                collect_s - sim_s
+            ),
+        );
+        let out_of_time = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
+        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
+            save_student(&student, &ckpts, it + 1)?;
+        }
+        if out_of_time {
+            break;
+        }
+    }
+    Ok(summary)
+}
+
+fn normal(rng: &mut impl Rng) -> f32 {
+    let u1: f64 = rng.random::<f64>().max(1e-12);
+    let u2: f64 = rng.random();
+    ((-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()) as f32
+}
+
+/// `epochs` passes of `minibatches` Adam steps over the samples.
+fn train(student: &mut Student, s: &Samples, cfg: &DistillConfig, rng: &mut impl Rng) {
+    let (w, a) = (student.input_dim, student.action_dim);
+    let total = s.label.len();
+    let mb = total / cfg.minibatches;
+    let mut x = s.rows.clone();
+    student.norm.normalize(&mut x);
+    let dev = ahc_nn::autodiff_device();
+    let mut order: Vec<usize> = (0..total).collect();
+    for _ in 0..cfg.epochs {
+        order.shuffle(rng);
+        for chunk in order.chunks_exact(mb) {
+            let xs = gather_rows(&x, w, chunk);
+            let tm = gather_rows(&s.target_mean, a, chunk);
+            let tl = gather_rows(&s.target_log_std, a, chunk);
+            let model = student.model.take().expect("model present");
+            let (mean, _) = model.forward(t2(&xs, mb, w, &dev));
+            let (mse, kl) = mse_and_kl(
+                mean,
+                model.log_std(),
+                t2(&tm, mb, a, &dev),
+                t2(&tl, mb, a, &dev),
+            );
+            let loss = mse.mean().mul_scalar(cfg.mse_coef) + kl.mean().mul_scalar(cfg.kl_coef);
+            let grads = GradientsParams::from_grads(loss.backward(), &model);
+            student.model = Some(student.optim.step(cfg.learning_rate, model, grads));
+        }
+    }
+    student.invalidate();
+}
+
+/// Per-behavior means after the update.
+struct EvalStats {
+    loss: [f64; 2],
+    mse: [f64; 2],
+    kl: [f64; 2],
+    gate: [Vec<f64>; 2],
+}
+
+fn evaluate(student: &mut Student, s: &Samples, cfg: &DistillConfig, k: usize) -> EvalStats {
+    let (w, a) = (student.input_dim, student.action_dim);
+    let total = s.label.len();
+    let mut x = s.rows.clone();
+    student.norm.normalize(&mut x);
+    let dev = ahc_nn::device();
+    let model = student.model().valid();
+    let mut st = EvalStats {
+        loss: [0.0; 2],
+        mse: [0.0; 2],
+        kl: [0.0; 2],
+        gate: [vec![0.0; k], vec![0.0; k]],
+    };
+    let mut count = [0usize; 2];
+    let chunk = 4096;
+    for c0 in (0..total).step_by(chunk) {
+        let c1 = (c0 + chunk).min(total);
+        let m = c1 - c0;
+        let (mean, gate) = model.forward(t2(&x[c0 * w..c1 * w], m, w, &dev));
+        let (mse, kl) = mse_and_kl(
+            mean,
+            model.log_std(),
+            t2(&s.target_mean[c0 * a..c1 * a], m, a, &dev),
+            t2(&s.target_log_std[c0 * a..c1 * a], m, a, &dev),
+        );
+        let (mse, kl, gate) = (vals(mse), vals(kl), vals(gate));
+        for j in 0..m {
+            let b = s.label[c0 + j] as usize;
+            count[b] += 1;
+            st.mse[b] += f64::from(mse[j]);
+            st.kl[b] += f64::from(kl[j]);
+            for e in 0..k {
+                st.gate[b][e] += f64::from(gate[j * k + e]);
+            }
+        }
+    }
+    for b in 0..2 {
+        let c = count[b] as f64;
+        if count[b] == 0 {
+            st.mse[b] = f64::NAN;
+            st.kl[b] = f64::NAN;
+            st.gate[b].iter_mut().for_each(|g| *g = f64::NAN);
+        } else {
+            st.mse[b] /= c;
+            st.kl[b] /= c;
+            st.gate[b].iter_mut().for_each(|g| *g /= c);
+        }
+        st.loss[b] = f64::from(cfg.mse_coef) * st.mse[b] + f64::from(cfg.kl_coef) * st.kl[b];
+    }
+    st
+}
+
+/// Files of a student checkpoint.
+pub fn save_student(student: &Student, ckpts: &Checkpoints, iteration: u64) -> Result<(), String> {
+    ckpts
+        .save(
+            iteration,
+            &[
+                (
+                    "student.safetensors",
+                    ahc_nn::checkpoint::to_bytes(student.model())?,
+                ),
+                (
+                    "optimizer.bpk",
+                    student
+                        .optim
+                        .into_bytes()
+                        .map_err(|e| format!("saving the optimizer state: {e:?}"))?
+                        .to_vec(),
+                ),
+                ("student_norm.json", norm_bytes(&student.norm)),
+                ("iteration.txt", iteration.to_string().into_bytes()),
+            ],
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Restores a student checkpoint folder; errors name the file.
+pub fn load_student(student: &mut Student, dir: &Path) -> Result<(), String> {
+    let path = dir.join("student.safetensors");
+    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let model = student.model.take().expect("model present");
+    student.model =
+        Some(ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| e.to_string())?);
+    let opt_path = dir.join("optimizer.bpk");
+    if opt_path.exists() {
+        let opt = std::fs::read(&opt_path).map_err(|e| format!("{}: {e}", opt_path.display()))?;
+        let fresh = std::mem::replace(&mut student.optim, AdamConfig::new().init());
+        student.optim = fresh
+            .from_bytes(burn::tensor::Bytes::from_bytes_vec(opt))
+            .map_err(|e| {
+                format!(
+                    "{}: not this model's optimizer state: {e:?}",
+                    opt_path.display()
+                )
+            })?;
+    }
+    student.norm = read_norm(dir, "student_norm.json", student.input_dim)?;
+    student.invalidate();
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn teacher_is_chosen_by_base_height() {
+        let h = [0.75, 0.51, 0.5, 0.2, 0.0];
+        assert_eq!(select_teacher(&h, 0.5), [0, 0, 1, 1, 1]);
+        assert_eq!(select_teacher(&h, 0.1), [0, 0, 0, 0, 1]);
+    }
+}

@@ -1,0 +1,127 @@
+//! Settings of stage 2a, DAgger distillation into the MoE student (`ahc distill`); written to
+//! the run's `config.toml`.
+
+use std::path::{Path, PathBuf};
+
+use ahc_env::EnvConfig;
+use ahc_nn::NetConfig;
+use serde::{Deserialize, Serialize};
+
+use crate::run_setup::read_config;
+use crate::teacher_run::{Preset, TrainConfig};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DistillConfig {
+    /// Which preset the values started from (informative).
+    pub preset: String,
+    pub seed: u64,
+    /// Run directory of the walking teacher.
+    pub walk_teacher: PathBuf,
+    /// Run directory of the recovery teacher.
+    pub recover_teacher: PathBuf,
+    /// Envs per behavior: one pool starts standing (the walking task), one fallen (recovery).
+    pub envs_per_behavior: usize,
+    /// DAgger iterations in total.
+    pub iterations: u64,
+    /// Policy steps per env per iteration (paper: 32).
+    pub steps_per_env: usize,
+    /// Passes over an iteration's samples (paper: 5).
+    pub epochs: usize,
+    /// Minibatches per pass (paper: 4).
+    pub minibatches: usize,
+    /// Adam's learning rate (paper: 1e-3).
+    pub learning_rate: f64,
+    /// Weight of the mean-squared action error (paper: 0.1).
+    pub mse_coef: f32,
+    /// Weight of KL(pi_student || pi_teacher) (paper: 0.5).
+    pub kl_coef: f32,
+    /// A state whose base is higher than this above the ground [m] is labelled by the walking
+    /// teacher, else by the recovery teacher (paper: 0.5).
+    pub height_threshold: f32,
+    /// The student acts with a sample of its Gaussian (true) or its mean (false).
+    pub sample_actions: bool,
+    /// Gradient-norm clip.
+    pub max_grad_norm: f32,
+    pub checkpoint_every: u64,
+    /// Checkpoints kept (0 = all).
+    pub keep_checkpoints: usize,
+    /// Simulation threads per pool (0 = one per core).
+    pub threads: usize,
+    /// The student's network (its `moe_experts`, `expert_hidden`, `gate_hidden`).
+    pub net: NetConfig,
+    /// The standing pool's env: the walking teacher's, so randomization is stage 1's.
+    pub walk_env: EnvConfig,
+    /// The fallen pool's env: the recovery teacher's.
+    pub recover_env: EnvConfig,
+}
+
+impl DistillConfig {
+    /// A preset for the two teacher runs (their envs are read from their `config.toml`).
+    pub fn preset(preset: Preset, walk: &Path, recover: &Path) -> Result<Self, String> {
+        let w: TrainConfig = read_config(walk)?;
+        let r: TrainConfig = read_config(recover)?;
+        if w.env.task != ahc_env::TaskKind::Walk {
+            return Err(format!("{}: not a walking teacher run", walk.display()));
+        }
+        if r.env.task != ahc_env::TaskKind::Recover {
+            return Err(format!("{}: not a recovery teacher run", recover.display()));
+        }
+        let (name, envs, iterations, net, keep) = match preset {
+            Preset::Paper => ("paper", 4096, 2000, NetConfig::paper(), 5),
+            Preset::Cpu => ("cpu", 64, 100, NetConfig::cpu(), 3),
+        };
+        Ok(Self {
+            preset: name.into(),
+            seed: 0,
+            walk_teacher: walk.to_path_buf(),
+            recover_teacher: recover.to_path_buf(),
+            envs_per_behavior: envs,
+            iterations,
+            steps_per_env: 32,
+            epochs: 5,
+            minibatches: 4,
+            learning_rate: 1e-3,
+            mse_coef: 0.1,
+            kl_coef: 0.5,
+            height_threshold: 0.5,
+            sample_actions: false,
+            max_grad_norm: 1.0,
+            checkpoint_every: 20,
+            keep_checkpoints: keep,
+            threads: 0,
+            net,
+            walk_env: w.env,
+            recover_env: r.env,
+        })
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        self.walk_env.validate().map_err(|e| e.to_string())?;
+        self.recover_env.validate().map_err(|e| e.to_string())?;
+        self.net.validate().map_err(|e| e.to_string())?;
+        let positive = [
+            ("envs_per_behavior", self.envs_per_behavior),
+            ("steps_per_env", self.steps_per_env),
+            ("epochs", self.epochs),
+            ("minibatches", self.minibatches),
+            ("iterations", self.iterations as usize),
+            ("checkpoint_every", self.checkpoint_every as usize),
+        ];
+        if let Some((k, _)) = positive.iter().find(|(_, v)| *v == 0) {
+            return Err(format!("distill config: {k} must be >= 1"));
+        }
+        if 2 * self.envs_per_behavior * self.steps_per_env < self.minibatches {
+            return Err("distill config: fewer samples than minibatches".into());
+        }
+        if !(self.learning_rate > 0.0) || self.mse_coef < 0.0 || self.kl_coef < 0.0 {
+            return Err(
+                "distill config: learning_rate must be > 0, mse_coef and kl_coef >= 0".into(),
+            );
+        }
+        if self.net.moe_experts == 0 {
+            return Err("distill config: net.moe_experts must be >= 1".into());
+        }
+        Ok(())
+    }
+}

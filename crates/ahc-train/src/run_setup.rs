@@ -1,0 +1,80 @@
+//! What every training stage does before its first step: create the run directory (resolved
+//! config, seed, git commit and dirty flag, versions) or, on resume, open it, check that the
+//! config is the run's own and find the newest complete checkpoint.
+
+use std::path::Path;
+
+use ahc_run::checkpoints::Checkpoints;
+use ahc_run::run_dir::{RunDir, RunMeta, git_state};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+/// Provenance of a new run started now.
+pub fn run_meta(seed: u64, command: Vec<String>) -> RunMeta {
+    let (git_commit, git_dirty) = git_state(&ahc_sim::paths::repo_root());
+    RunMeta {
+        seed,
+        command,
+        git_commit,
+        git_dirty,
+        ahc_version: env!("CARGO_PKG_VERSION").into(),
+        mujoco_version: "3.17.0".into(),
+        started_unix: std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs()),
+        threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+    }
+}
+
+/// Creates `out` for `cfg` (new run: iteration 0) or reopens it (`resume`: the iteration of the
+/// newest complete checkpoint, 0 if none). A resumed run must be given its own config.
+pub fn open_run<C>(
+    cfg: &C,
+    seed: u64,
+    out: &Path,
+    resume: bool,
+    command: Vec<String>,
+) -> Result<(RunDir, u64), String>
+where
+    C: Serialize + DeserializeOwned + PartialEq,
+{
+    if resume {
+        let (run, text, _) = RunDir::open(out).map_err(|e| e.to_string())?;
+        let saved: C =
+            toml::from_str(&text).map_err(|e| format!("{}/config.toml: {e}", out.display()))?;
+        if &saved != cfg {
+            return Err(format!(
+                "{}: resume uses the run's own config.toml; drop --config/--set when resuming",
+                out.display()
+            ));
+        }
+        let start = Checkpoints::new(out, 0).latest().map_or(0, |(it, _)| it);
+        Ok((run, start))
+    } else {
+        let text = toml::to_string(cfg).map_err(|e| e.to_string())?;
+        let run =
+            RunDir::create(out, &text, &run_meta(seed, command)).map_err(|e| e.to_string())?;
+        Ok((run, 0))
+    }
+}
+
+/// Reads a run's `config.toml` as `C`; errors name the file.
+pub fn read_config<C: DeserializeOwned>(run: &Path) -> Result<C, String> {
+    let p = run.join("config.toml");
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// Reads a JSON running-normalizer state of width `dim` from `dir/name`.
+pub fn read_norm(dir: &Path, name: &str, dim: usize) -> Result<ahc_nn::RunningNorm, String> {
+    let p = dir.join(name);
+    let text = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+    let state: Vec<f64> =
+        serde_json::from_slice(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+    ahc_nn::RunningNorm::from_vec(dim, &state).map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// A running normalizer's state as JSON bytes.
+pub fn norm_bytes(n: &ahc_nn::RunningNorm) -> Vec<u8> {
+    serde_json::to_vec(&n.to_vec()).expect("f64 vector serializes")
+}

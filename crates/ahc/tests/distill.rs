@@ -1,0 +1,129 @@
+//! `ahc distill` end to end on two tiny (1-iteration, fixed) teachers: the loss falls within the
+//! stated budget, the teachers are selected by base height, the gate's weights sum to one, and
+//! teacher runs of the wrong task are refused.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn ahc() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ahc"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ahc-distill-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn teacher(task: &str, out: &Path) {
+    let st = ahc()
+        .args(["train", "--task", task, "--out", out.to_str().unwrap()])
+        .args(["--iterations", "1", "--set", "num_envs=8"])
+        .args(["--set", "ppo.steps_per_env=8", "--set", "threads=1"])
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+}
+
+fn column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let c = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("{name}"));
+    lines
+        .map(|l| {
+            l.split(',')
+                .nth(c)
+                .unwrap()
+                .parse::<f64>()
+                .unwrap_or(f64::NAN)
+        })
+        .collect()
+}
+
+#[test]
+fn distillation_loss_falls_on_fixed_teachers() {
+    let root = scratch("falls");
+    let (walk, recover, out) = (
+        root.join("walk"),
+        root.join("recover"),
+        root.join("student"),
+    );
+    teacher("walk", &walk);
+    teacher("recover", &recover);
+
+    // Budget: 12 iterations x 2 pools x 8 envs x 16 steps = 3072 labelled states.
+    let st = ahc()
+        .args(["distill", "--walk", walk.to_str().unwrap()])
+        .args([
+            "--recover",
+            recover.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args(["--iterations", "12", "--set", "envs_per_behavior=8"])
+        .args(["--set", "steps_per_env=16", "--set", "threads=1"])
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let lw = column(&csv, "distill/loss_walk");
+    let lr = column(&csv, "distill/loss_recover");
+    assert_eq!(lw.len(), 12);
+    let mean2 = |v: &[f64]| (v[0] + v[1]) / 2.0;
+    let (first, last) = (mean2(&lw) + mean2(&lr), mean2(&lw[10..]) + mean2(&lr[10..]));
+    // Threshold: the loss over the last two iterations is below 75 % of the first two.
+    assert!(last < 0.75 * first, "loss {first:.4} -> {last:.4}");
+
+    // The standing pool starts standing (walking teacher), the fallen pool fallen (recovery).
+    let w_share = column(&csv, "select/walk_pool/walk_teacher_share");
+    let r_share = column(&csv, "select/recover_pool/walk_teacher_share");
+    assert!(
+        w_share[0] > 0.5,
+        "standing pool labelled by walk: {}",
+        w_share[0]
+    );
+    assert!(
+        r_share[0] < 0.5,
+        "fallen pool labelled by walk: {}",
+        r_share[0]
+    );
+
+    // The gate's mean weights per behavior sum to one.
+    for b in ["walk", "recover"] {
+        let g0 = column(&csv, &format!("gate/{b}/expert_0"));
+        let g1 = column(&csv, &format!("gate/{b}/expert_1"));
+        for (a, c) in g0.iter().zip(&g1) {
+            assert!(
+                !a.is_finite() || (a + c - 1.0).abs() < 1e-4,
+                "{b}: {a} + {c}"
+            );
+        }
+    }
+    assert!(out.join("checkpoints").exists());
+
+    // Teachers swapped: a clear error naming the run.
+    let st = ahc()
+        .args(["distill", "--walk", recover.to_str().unwrap()])
+        .args(["--recover", walk.to_str().unwrap()])
+        .args(["--out", root.join("bad").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!st.status.success());
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(err.contains("not a walking teacher run"), "{err}");
+    assert!(
+        !root.join("bad").exists(),
+        "nothing written for a refused run"
+    );
+}
