@@ -12,9 +12,10 @@ setup:
 build: setup
 	$(CARGO) build --release -p ahc
 
-## The main job on the built-in defaults (for now: a short rollout on the plane and the terrain grid, with a report).
+## The main job on the built-in defaults: the whole pipeline on the cpu preset (about 20 min on
+## 2 cores: teachers, distillation, fine-tuning, evaluation) with a report in runs/demo.
 demo: build
-	target/release/ahc rollout --out $(OUT)
+	target/release/ahc demo --force --out $(OUT)
 
 ## The test suite (real simulator, no mocks).
 test: setup

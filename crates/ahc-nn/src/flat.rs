@@ -179,3 +179,40 @@ mod tests {
         );
     }
 }
+
+struct Reinit {
+    rng: rand_pcg::Pcg64,
+}
+
+impl ModuleMapper for Reinit {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        use rand::Rng;
+        param.map(|t| {
+            let shape = t.shape();
+            let n = shape.num_elements();
+            let dims = shape.dims::<D>();
+            let values: Vec<f32> = if D == 2 {
+                let bound = 1.0 / (dims[0] as f32).sqrt();
+                (0..n)
+                    .map(|_| self.rng.random_range(-bound..bound))
+                    .collect()
+            } else {
+                vec![0.0; n]
+            };
+            let grad = t.is_require_grad();
+            let fresh = Tensor::<D>::from_data(TensorData::new(values, shape), &t.device());
+            if grad { fresh.require_grad() } else { fresh }
+        })
+    }
+}
+
+/// The module with weights drawn from a seeded generator (matrices `[in, out]`: uniform in
+/// `+-1/sqrt(in)`; vectors, i.e. biases: zero), independent of burn's process-global RNG, so
+/// workers in threads and in separate processes start from the same parameters.
+pub fn seeded_init<M: Module>(module: M, seed: u64) -> M {
+    use rand::SeedableRng;
+    let mut r = Reinit {
+        rng: rand_pcg::Pcg64::seed_from_u64(seed),
+    };
+    module.map(&mut r)
+}

@@ -14,8 +14,8 @@
 //! threaded, so the same input gives the same bits on the same platform and build; `exp` and
 //! `tanh` come from the platform's libm, so another platform may differ in the last ulp.
 //! burn's matmul and ONNX runtimes (blocked or SIMD sums, FMA, their own `exp`/`tanh`) are not
-//! bit-identical to this: expect agreement to about 1e-6 relative; the tests hold tract to
-//! 1e-5 absolute.
+//! bit-identical to this: expect agreement to about 1e-6 relative; the tests hold onnxruntime
+//! to 1e-5 absolute.
 
 use crate::error::{Error, Result};
 use crate::spec::{Activation, Body, Dense, MlpSpec, PolicySpec};

@@ -1,9 +1,10 @@
-//! Tiny networks worked out by hand: the reference forward and tract both give the numbers.
+//! Tiny networks worked out by hand: the reference forward and onnxruntime both give the
+//! numbers.
 
 mod common;
 
 use ahc_onnx::{Activation, Body, Dense, MlpSpec, Normalizer, PolicySpec, to_onnx_bytes};
-use common::{tract_model, tract_run};
+use common::ort_run;
 
 fn layer(w: [[f32; 2]; 2], b: [f32; 2]) -> Dense {
     Dense {
@@ -44,11 +45,11 @@ fn assert_close(got: &[f32], want: &[f32], what: &str) {
 
 fn check_both(spec: &PolicySpec, x: &[f32], want: &[f32], what: &str) {
     assert_close(&spec.forward(x), want, what);
-    let model = tract_model(&to_onnx_bytes(spec, "hand").expect("valid"));
+    let bytes = to_onnx_bytes(spec, "hand").expect("valid");
     assert_close(
-        &tract_run(&model, x, 2)[0].1,
+        &ort_run(&bytes, x, 2)[0].1,
         want,
-        &format!("{what} (tract)"),
+        &format!("{what} (onnxruntime)"),
     );
 }
 
@@ -128,6 +129,10 @@ fn mixture_by_hand() {
         &[w0, w1],
         "gate",
     );
-    let model = tract_model(&to_onnx_bytes(&spec, "hand").expect("valid"));
-    assert_close(&tract_run(&model, &x, 2)[1].1, &[w0, w1], "gate (tract)");
+    let bytes = to_onnx_bytes(&spec, "hand").expect("valid");
+    assert_close(
+        &ort_run(&bytes, &x, 2)[1].1,
+        &[w0, w1],
+        "gate (onnxruntime)",
+    );
 }

@@ -8,6 +8,9 @@
 //!   resume.
 //! - [`distill`], [`distill_config`], [`distill_loss`]: `ahc distill`, DAgger from the two
 //!   teachers into the MoE student.
+//! - [`finetune`], [`finetune_config`], [`shared_ac`], [`task_env`]: `ahc finetune`, the
+//!   task workers with their critics and discriminators, the shared actor with PCGrad.
+//! - [`export`]: the trained student as plain data (`ahc_onnx::PolicySpec`) for deployment.
 //! - [`run_setup`]: creating or reopening a run directory (shared by every stage).
 //! - [`student`]: the MoE student actor (proprioception only).
 //! - [`tensors`]: slices in and out of tensors.
@@ -16,8 +19,13 @@ pub mod amp;
 pub mod distill;
 pub mod distill_config;
 pub mod distill_loss;
+pub mod export;
+pub mod finetune;
+pub mod finetune_config;
 pub mod run_setup;
+pub mod shared_ac;
 pub mod student;
+pub mod task_env;
 pub mod teacher_ac;
 pub mod teacher_policy;
 pub mod teacher_run;

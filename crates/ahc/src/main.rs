@@ -5,6 +5,7 @@
 
 mod cmd;
 mod io;
+mod policy;
 mod scene;
 
 use clap::{Parser, Subcommand};
@@ -18,6 +19,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The whole pipeline on the cpu preset in a time budget (teachers, distillation, fine-tuning,
+    /// evaluation) with a report: the main job.
+    Demo(cmd::demo::Args),
     /// Short simulated rollout on the plane and the terrain grid; writes a small report.
     Rollout(cmd::rollout::Args),
     /// Draw the training terrain grid (or the evaluation patches) as a PNG height map.
@@ -30,6 +34,16 @@ enum Command {
     Train(cmd::train::Args),
     /// Stage 2a: DAgger from the walking and recovery teachers into the MoE student.
     Distill(cmd::distill::Args),
+    /// Stage 2b: multi-task PPO fine-tuning of the student (behavior critics, PCGrad; threads or MPI).
+    Finetune(cmd::finetune::Args),
+    /// The paper's Table 1 evaluation of a teacher, student or fine-tuned policy.
+    Eval(cmd::eval::Args),
+    /// Write the deployable bundle (ONNX + plain-data policy + deploy.json) of a student run.
+    Export(cmd::export::Args),
+    /// The exported policy in MuJoCo at dt 0.002 / 500 Hz PD with offsets: the sim-to-sim gap.
+    Sim2sim(cmd::sim2sim::Args),
+    /// Run the exported policy on a Unitree G1 over DDS (state machine, watchdog, damping).
+    Deploy(cmd::deploy::Args),
     /// Reference clips for AMP: generate the built-in library, check and plot a clip.
     Motion(cmd::motion::Args),
     /// PNG charts and a Markdown summary of a run's metrics (returns, value losses, ...).
@@ -51,6 +65,12 @@ fn main() {
         Command::Motion(a) => cmd::motion::run(a),
         Command::Bench(a) => cmd::bench::run(a),
         Command::Distill(a) => cmd::distill::run(a),
+        Command::Finetune(a) => cmd::finetune::run(a),
+        Command::Eval(a) => cmd::eval::run(a),
+        Command::Demo(a) => cmd::demo::run(a),
+        Command::Export(a) => cmd::export::run(a),
+        Command::Sim2sim(a) => cmd::sim2sim::run(a),
+        Command::Deploy(a) => cmd::deploy::run(a),
         Command::Report(a) => cmd::report::run(a),
     };
     if let Err(e) = result {

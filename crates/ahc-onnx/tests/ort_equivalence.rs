@@ -1,8 +1,9 @@
-//! The ONNX writer checked against an independent runtime: tract's output on the exported
-//! model equals the reference forward pass.
+//! The ONNX writer checked against an independent runtime: Python onnxruntime's output on the
+//! exported model equals the reference forward pass. (See `common` for how it is run.)
 
 mod common;
 
+use ahc_onnx::graph::{ACTION, BATCH, GATE};
 use ahc_onnx::{PolicySpec, to_onnx_bytes, write_onnx};
 use common::*;
 
@@ -10,18 +11,20 @@ const TOL: f32 = 1e-5;
 
 fn check_spec(seed: u64, spec: &PolicySpec) {
     let bytes = to_onnx_bytes(spec, "ahc-onnx tests").expect("valid spec");
-    let model = tract_model(&bytes);
     let x = rows(seed + 1000, spec, 64);
     assert!(
         clipped(spec, &x) > 64 * D / 4,
         "the rows must exercise the clip"
     );
-    let out = tract_run(&model, &x, D);
+    let report = ort_run_bytes(&bytes, &[&x], D);
+    let out = &report.runs[0];
     let reference = spec.forward_batch(&x);
-    assert_eq!(out[0].0, [64, A], "action shape");
-    let err = max_abs_diff(&out[0].1, &reference);
+    assert_eq!(out[0].name, ACTION, "first output");
+    assert_eq!(out[0].shape, [64, A], "action shape");
+    let err = max_abs_diff(&out[0].values, &reference);
     println!(
-        "seed {seed}: max |tract - forward| {err:e}, max |action| {:.3}",
+        "seed {seed}: max |onnxruntime {} - forward| {err:e}, max |action| {:.3}",
+        report.version,
         scale_of(&reference)
     );
     assert!(
@@ -37,13 +40,14 @@ fn check_spec(seed: u64, spec: &PolicySpec) {
         None => assert_eq!(out.len(), 1, "a plain MLP has only the action output"),
         Some(w) => {
             assert_eq!(out.len(), 2, "a mixture has action and gate outputs");
+            assert_eq!(out[1].name, GATE, "second output");
             assert_eq!(
-                out[1].0,
+                out[1].shape,
                 [64, spec.num_experts().unwrap_or(0)],
                 "gate shape"
             );
-            let err = max_abs_diff(&out[1].1, &w);
-            println!("seed {seed}: max |tract gate - gate_weights| {err:e}");
+            let err = max_abs_diff(&out[1].values, &w);
+            println!("seed {seed}: max |onnxruntime gate - gate_weights| {err:e}");
             assert!(
                 err <= TOL,
                 "seed {seed}: gate differs from gate_weights by {err:e}"
@@ -57,7 +61,7 @@ fn scale_of(v: &[f32]) -> f32 {
 }
 
 #[test]
-fn mlp_matches_tract_for_every_activation() {
+fn mlp_matches_onnxruntime_for_every_activation() {
     for (i, act) in ACTIVATIONS.into_iter().enumerate() {
         let seed = 10 + i as u64;
         check_spec(seed, &spec(seed, None, act, D, &HIDDEN, A));
@@ -65,7 +69,7 @@ fn mlp_matches_tract_for_every_activation() {
 }
 
 #[test]
-fn moe_matches_tract_for_every_activation() {
+fn moe_matches_onnxruntime_for_every_activation() {
     for (i, act) in ACTIVATIONS.into_iter().enumerate() {
         let seed = 20 + i as u64;
         check_spec(seed, &spec(seed, Some(K), act, D, &HIDDEN, A));
@@ -73,7 +77,7 @@ fn moe_matches_tract_for_every_activation() {
 }
 
 #[test]
-fn moe_of_three_experts_and_a_deeper_mlp_match_tract() {
+fn moe_of_three_experts_and_a_deeper_mlp_match_onnxruntime() {
     let act = ACTIVATIONS[0];
     check_spec(30, &spec(30, Some(3), act, D, &[128, 64, 32], A));
     check_spec(31, &spec(31, None, act, D, &[256, 128, 64], A));
@@ -82,28 +86,36 @@ fn moe_of_three_experts_and_a_deeper_mlp_match_tract() {
 #[test]
 fn batch_dimension_is_symbolic() {
     let s = spec(40, Some(K), ACTIVATIONS[1], D, &HIDDEN, A);
-    let model = tract_model(&to_onnx_bytes(&s, "t").expect("valid"));
-    for n in [1, 7] {
-        let x = rows(41 + n as u64, &s, n);
-        let out = tract_run(&model, &x, D);
-        assert_eq!(out[0].0, [n, A], "action shape for batch {n}");
-        assert_eq!(out[1].0, [n, K], "gate shape for batch {n}");
+    let bytes = to_onnx_bytes(&s, "t").expect("valid");
+    let x1 = rows(42, &s, 1);
+    let x7 = rows(48, &s, 7);
+    let x50 = rows(50, &s, 7);
+    // One session runs all three: the batch is not fixed by the first run.
+    let report = ort_run_bytes(&bytes, &[&x1, &x7, &x50], D);
+    assert_eq!(
+        report.input_shape,
+        [serde_json::json!(BATCH), serde_json::json!(D)],
+        "onnxruntime reads obs as [{BATCH}, {D}]"
+    );
+    for (x, out) in [&x1, &x7].into_iter().zip(&report.runs) {
+        let n = x.len() / D;
+        assert_eq!(out[0].shape, [n, A], "action shape for batch {n}");
+        assert_eq!(out[1].shape, [n, K], "gate shape for batch {n}");
         assert!(
-            max_abs_diff(&out[0].1, &s.forward_batch(&x)) <= TOL,
+            max_abs_diff(&out[0].values, &s.forward_batch(x)) <= TOL,
             "batch {n}"
         );
     }
     // One row through `forward` equals the first row of a batch.
-    let x = rows(50, &s, 7);
-    let out = tract_run(&model, &x, D);
-    assert!(max_abs_diff(&out[0].1[..A], &s.forward(&x[..D])) <= TOL);
+    let out = &report.runs[2];
+    assert!(max_abs_diff(&out[0].values[..A], &s.forward(&x50[..D])) <= TOL);
 }
 
 #[test]
 fn moe_gate_rows_sum_to_one() {
     let s = spec(60, Some(K), ACTIVATIONS[2], D, &HIDDEN, A);
     let x = rows(61, &s, 64);
-    let out = tract_run(&tract_model(&to_onnx_bytes(&s, "t").expect("valid")), &x, D);
+    let out = ort_run(&to_onnx_bytes(&s, "t").expect("valid"), &x, D);
     let mut spread = 0.0f32;
     for row in out[1].1.chunks_exact(K) {
         let sum: f32 = row.iter().sum();
@@ -125,7 +137,7 @@ fn moe_gate_rows_sum_to_one() {
 }
 
 #[test]
-fn written_file_loads_in_tract() {
+fn written_file_loads_in_onnxruntime() {
     let s = spec(70, None, ACTIVATIONS[0], D, &HIDDEN, A);
     let dir = std::env::temp_dir().join(format!("ahc-onnx-file-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -138,7 +150,8 @@ fn written_file_loads_in_tract() {
         "file is the model bytes"
     );
     let x = rows(71, &s, 3);
-    let out = tract_run(&tract_model(&bytes), &x, D);
-    assert!(max_abs_diff(&out[0].1, &s.forward_batch(&x)) <= TOL);
+    // The file itself, as written, is what onnxruntime opens.
+    let report = ort_run_file(&path, &[&x], D);
+    assert!(max_abs_diff(&report.runs[0][0].values, &s.forward_batch(&x)) <= TOL);
     std::fs::remove_dir_all(&dir).expect("clean up");
 }

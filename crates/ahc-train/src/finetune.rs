@@ -1,0 +1,456 @@
+//! `ahc finetune`: multi-task PPO fine-tuning of the distilled student (the paper's "RL
+//! Fine-Tuning", Algorithm 1): one task worker per behavior (rank r runs task r mod 2: walk,
+//! recover), each with its own envs on the terrain grid with the curriculum, its own critics,
+//! its own AMP discriminator, and the one shared actor updated by the main worker with PCGrad
+//! (see [`crate::shared_ac`]).
+//!
+//! Workers are threads of this process (default), or MPI ranks when launched by `mpirun`
+//! (`mpirun -np 2 ahc finetune ...`; more ranks add envs to the tasks). The same seed gives
+//! the same parameters in both.
+//!
+//! Run directory (rank 0 writes it): `config.toml`, `metrics.csv` with per-task columns
+//! (`walk/...`, `recover/...`) and `pcgrad/cos_before`, `pcgrad/cos_after` (the paper's
+//! Table 2), `checkpoints/ckpt_N` (actor + its Adam state + normalizer); each worker keeps its
+//! critics and discriminator in `workers/rank_R/checkpoints/ckpt_N`, saved before the actor's,
+//! so a complete actor checkpoint N implies complete worker checkpoints N.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use ahc_env::VecEnv;
+use ahc_exchange::{Exchange, ThreadGroup};
+use ahc_nn::{Critics, MoeActor};
+use ahc_rl::env::VecEnvironment;
+use ahc_rl::ppo::{Ppo, PpoConfig};
+use ahc_rl::teacher_env::TeacherEnv;
+use ahc_run::checkpoints::Checkpoints;
+use ahc_run::metrics::Metrics;
+use ahc_run::progress::Progress;
+use burn::optim::AdamConfig;
+
+use crate::amp::{Amp, AmpEnv};
+use crate::finetune_config::FinetuneConfig;
+use crate::run_setup::{norm_bytes, open_run, read_norm};
+use crate::shared_ac::{CriticMode, ExchangeStats, SharedAc, SharedAcParts};
+use crate::task_env::TaskEnv;
+
+/// Task names by index.
+pub const TASKS: [&str; 2] = ["walk", "recover"];
+
+#[derive(Clone, Debug, Default)]
+pub struct FinetuneSummary {
+    pub iterations_done: u64,
+    pub run_dir: PathBuf,
+    /// Mean cosine similarity of the task gradients before / after surgery, last iteration.
+    pub cos_before: f64,
+    pub cos_after: f64,
+}
+
+/// Runs fine-tuning: as this MPI rank when launched by mpirun, else as two threads.
+pub fn finetune(
+    cfg: FinetuneConfig,
+    out: &Path,
+    resume: bool,
+    command: Vec<String>,
+    max_seconds: Option<f64>,
+) -> Result<Option<FinetuneSummary>, String> {
+    cfg.validate()?;
+    if ahc_exchange::launched_under_mpi() {
+        let ex = ahc_exchange::MpiExchange::init()
+            .map_err(|e| e.to_string())?
+            .ok_or("mpirun's environment is set but MPI did not start")?;
+        return worker(&cfg, out, resume, command, Box::new(ex), max_seconds);
+    }
+    let mut eps = ThreadGroup::new(2).into_iter();
+    let (e0, e1) = (eps.next().expect("2"), eps.next().expect("2"));
+    std::thread::scope(|s| {
+        let c1 = command.clone();
+        let cfg1 = &cfg;
+        let h = std::thread::Builder::new()
+            .name("ahc-worker-1".into())
+            .spawn_scoped(s, move || {
+                worker(cfg1, out, resume, c1, Box::new(e1), max_seconds)
+            })
+            .map_err(|e| format!("cannot start the second worker: {e}"))?;
+        let r0 = worker(&cfg, out, resume, command, Box::new(e0), max_seconds);
+        let r1 = h
+            .join()
+            .map_err(|_| "the recover worker panicked".to_string())?;
+        // Report the root cause: a worker's own error before the other's "peer gone".
+        match (r0, r1) {
+            (Ok(s), Ok(_)) => Ok(s),
+            (Err(e0), Err(e1)) => Err(if e0.contains("peer") { e1 } else { e0 }),
+            (Err(e), _) | (_, Err(e)) => Err(e),
+        }
+    })
+}
+
+/// Gathers a name -> value map from every rank at rank 0 (names travel as JSON bytes).
+fn gather_map(
+    ex: &mut dyn Exchange,
+    map: &BTreeMap<String, f64>,
+) -> Result<Option<Vec<BTreeMap<String, f64>>>, String> {
+    // JSON has no NaN: non-finite values travel as null.
+    let finite: BTreeMap<&String, Option<f64>> = map
+        .iter()
+        .map(|(k, v)| (k, v.is_finite().then_some(*v)))
+        .collect();
+    let bytes = serde_json::to_vec(&finite).map_err(|e| e.to_string())?;
+    let mut lens = vec![0.0f64; ex.size()];
+    lens[ex.rank()] = bytes.len() as f64;
+    ex.all_reduce_sum(&mut lens).map_err(|e| e.to_string())?;
+    let max = lens.iter().fold(0.0f64, |a, b| a.max(*b)) as usize;
+    let mut padded: Vec<f64> = bytes.iter().map(|b| f64::from(*b)).collect();
+    padded.resize(max, f64::from(b' '));
+    let all = ex.gather_f64(&padded).map_err(|e| e.to_string())?;
+    all.map(|rows| {
+        rows.iter()
+            .map(|r| {
+                let b: Vec<u8> = r.iter().map(|v| *v as u8).collect();
+                let m: BTreeMap<String, Option<f64>> =
+                    serde_json::from_slice(&b).map_err(|e| e.to_string())?;
+                Ok(m.into_iter()
+                    .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
+                    .collect())
+            })
+            .collect()
+    })
+    .transpose()
+}
+
+/// One value from rank 0 to every rank.
+fn share(ex: &mut dyn Exchange, v: f64) -> Result<f64, String> {
+    let mut b = [if ex.rank() == 0 { v } else { 0.0 }];
+    ex.all_reduce_sum(&mut b).map_err(|e| e.to_string())?;
+    Ok(b[0])
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, String> {
+    std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn load_optim(optim: &mut burn::optim::ModuleOptimizer, path: &Path) -> Result<(), String> {
+    let bytes = read(path)?;
+    let fresh = std::mem::replace(optim, AdamConfig::new().init());
+    *optim = fresh
+        .from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+        .map_err(|e| {
+            format!(
+                "{}: not this model's optimizer state: {e:?}",
+                path.display()
+            )
+        })?;
+    Ok(())
+}
+
+fn optim_bytes(optim: &burn::optim::ModuleOptimizer) -> Result<Vec<u8>, String> {
+    Ok(optim
+        .into_bytes()
+        .map_err(|e| format!("saving an optimizer state: {e:?}"))?
+        .to_vec())
+}
+
+fn worker(
+    cfg: &FinetuneConfig,
+    out: &Path,
+    resume: bool,
+    command: Vec<String>,
+    mut ex: Box<dyn Exchange>,
+    max_seconds: Option<f64>,
+) -> Result<Option<FinetuneSummary>, String> {
+    let wall = std::time::Instant::now();
+    let (rank, size) = (ex.rank(), ex.size());
+    let rank_tasks: Vec<usize> = (0..size).map(|r| r % 2).collect();
+    let task = rank_tasks[rank];
+    // Rank 0 creates or reopens the run; the others wait for it.
+    let opened = if rank == 0 {
+        Some(open_run(cfg, cfg.seed, out, resume, command))
+    } else {
+        None
+    };
+    let start = match &opened {
+        Some(Ok((_, s))) => share(ex.as_mut(), *s as f64)?,
+        Some(Err(_)) => share(ex.as_mut(), -1.0)?,
+        None => share(ex.as_mut(), 0.0)?,
+    };
+    if start < 0.0 {
+        return match opened {
+            Some(Err(e)) => Err(e),
+            _ => Err("rank 0 could not open the run directory".into()),
+        };
+    }
+    let start = start as u64;
+
+    // The task's env on the terrain grid, with AMP.
+    let (env_cfg, amp_cfg) = match task {
+        0 => (cfg.walk_env.clone(), cfg.walk_amp.clone()),
+        _ => (cfg.recover_env.clone(), cfg.recover_amp.clone()),
+    };
+    let seed = cfg.seed + 1000 * rank as u64;
+    let vec_env =
+        VecEnv::new(env_cfg, cfg.envs_per_task, cfg.threads, seed).map_err(|e| e.to_string())?;
+    let teacher_env = TeacherEnv::new(vec_env);
+    let student_dim = teacher_env.history_dim() + teacher_env.env.obs_dim();
+    let clips = ahc_motion::default_library(ahc_motion::LAFAN_FPS);
+    let mut amp = Amp::new(amp_cfg, &cfg.net, clips)?;
+    // Seeded, not burn's process-global RNG: threads and MPI ranks start alike.
+    let disc = amp.disc.take().expect("discriminator present");
+    amp.disc = Some(ahc_nn::flat::seeded_init(disc, seed ^ 0xd15c));
+    amp.refresh_scorer();
+    let amp_env = AmpEnv::new(teacher_env, amp)?;
+    let groups = amp_env.group_names().len();
+    let weights = if task == 1 && !cfg.recover_group_weights.is_empty() {
+        cfg.recover_group_weights.clone()
+    } else {
+        vec![1.0; groups]
+    };
+    let sum = (cfg.critics == CriticMode::Shared).then(|| weights.clone());
+    let mut env = TaskEnv::new(amp_env, sum)?;
+    let critic_groups = env.group_names().len();
+    let ppo_cfg = PpoConfig {
+        group_weights: if cfg.critics == CriticMode::Behavior && critic_groups > 1 {
+            weights
+        } else {
+            Vec::new()
+        },
+        ..cfg.ppo.clone()
+    };
+
+    // The shared actor: the student (or this run's newest checkpoint when resuming).
+    let dev = ahc_nn::autodiff_device();
+    let actor = MoeActor::new(&cfg.student_net, student_dim, ahc_sim::NUM_JOINTS, &dev);
+    let actor_dir = if start > 0 {
+        checkpoint_at(&Checkpoints::new(out, 0), start)?
+    } else {
+        Checkpoints::new(&cfg.from, 0)
+            .latest()
+            .ok_or_else(|| {
+                format!(
+                    "{}: no complete distillation checkpoint",
+                    cfg.from.display()
+                )
+            })?
+            .1
+    };
+    let p = actor_dir.join("student.safetensors");
+    let actor = ahc_nn::checkpoint::from_bytes(actor, read(&p)?, &p).map_err(|e| e.to_string())?;
+    let actor_norm = read_norm(&actor_dir, "student_norm.json", student_dim)?;
+    let critic_dim = env.critic_obs_dim();
+    let mut ac = SharedAc::new(SharedAcParts {
+        actor,
+        actor_norm,
+        net: cfg.net.clone(),
+        env_actor_dim: env.actor_obs_dim(),
+        critic_dim,
+        groups: critic_groups,
+        exchange: ex,
+        rank_tasks: rank_tasks.clone(),
+        surgery: cfg.surgery.into(),
+        critic_mode: cfg.critics,
+        actor_learning_rate: cfg.actor_learning_rate,
+        max_grad_norm: cfg.ppo.max_grad_norm,
+        seed: cfg.seed,
+    });
+    let worker_dir = out.join("workers").join(format!("rank_{rank}"));
+    let worker_ckpts = Checkpoints::new(&worker_dir, cfg.keep_checkpoints);
+    let actor_ckpts = Checkpoints::new(out, cfg.keep_checkpoints);
+    if start > 0 {
+        if rank == 0 {
+            load_optim(&mut ac.actor_optim, &actor_dir.join("optimizer.bpk"))?;
+        }
+        let wd = checkpoint_at(&Checkpoints::new(&worker_dir, 0), start)
+            .map_err(|e| format!("{}: {e}", worker_dir.display()))?;
+        load_worker(&mut ac, &mut env.amp_env.amp, &wd)?;
+        if rank == 0 {
+            eprintln!("resuming {} at iteration {start}", out.display());
+        }
+    }
+
+    let mut ppo = Ppo::new(ppo_cfg, &env);
+    let mut metrics = if rank == 0 {
+        Some(Metrics::open(out).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
+    let progress = (rank == 0).then(|| Progress::new("finetune", start, cfg.iterations));
+    let mut summary = FinetuneSummary {
+        iterations_done: start,
+        run_dir: out.to_path_buf(),
+        ..Default::default()
+    };
+    let names = env.group_names();
+    for it in start..cfg.iterations {
+        let t0 = std::time::Instant::now();
+        let mut rng = ahc_sim::rng::stream(seed, it as usize, "finetune");
+        ac.stats = ExchangeStats::default();
+        let st = ppo.iteration(&mut env, &mut ac, &mut rng)?;
+        if let Some(e) = ac.error.take() {
+            return Err(format!("worker {rank} ({}): {e}", TASKS[task]));
+        }
+        let amp_st = env.amp_env.amp.update(&mut rng)?;
+        let ep = env.amp_env.inner.env.drain_episodes();
+        let level = env.amp_env.inner.env.mean_level();
+        let t = TASKS[task];
+        let mut row = BTreeMap::new();
+        for (g, name) in names.iter().enumerate() {
+            row.insert(format!("{t}/reward/{name}"), st.mean_reward[g]);
+            row.insert(format!("{t}/value_loss/{name}"), st.value_loss[g]);
+        }
+        // Every column in every row (NaN when no episode ended): the CSV's first row fixes them.
+        for name in env.amp_env.group_names() {
+            let v = ep.group_means.get(&name).copied().unwrap_or(f64::NAN);
+            row.insert(format!("{t}/episode_return/{name}"), v);
+        }
+        let nan = |v: f64| if ep.count > 0 { v } else { f64::NAN };
+        row.insert(format!("{t}/episode/count"), ep.count as f64);
+        row.insert(format!("{t}/episode/length"), nan(ep.mean_length));
+        if task == 1 {
+            row.insert(format!("{t}/episode/stood_share"), nan(ep.stood_share));
+        } else {
+            row.insert(
+                format!("{t}/episode_term/track_lin_vel"),
+                ep.term_means
+                    .get("track_lin_vel")
+                    .copied()
+                    .unwrap_or(f64::NAN),
+            );
+        }
+        row.insert(
+            format!("{t}/terrain/level"),
+            level.map_or(f64::NAN, f64::from),
+        );
+        row.insert(format!("{t}/amp/d_reference"), amp_st.d_reference);
+        row.insert(format!("{t}/amp/d_policy"), amp_st.d_policy);
+        row.insert(format!("{t}/ppo/kl"), st.kl);
+        row.insert(format!("{t}/perf/collect_seconds"), st.collect_seconds);
+        row.insert(format!("{t}/perf/update_seconds"), st.update_seconds);
+        let steps = (cfg.envs_per_task * cfg.ppo.steps_per_env) as f64;
+        row.insert(
+            format!("{t}/perf/steps_per_second"),
+            steps / t0.elapsed().as_secs_f64(),
+        );
+        let s = ac.stats.clone();
+        let k = s.updates.max(1) as f64;
+        let all = gather_map(ac.exchange.as_mut(), &row)?;
+        if let (Some(all), Some(metrics)) = (all, metrics.as_mut()) {
+            let mut merged = BTreeMap::new();
+            for m in all {
+                merged.extend(m);
+            }
+            merged.insert("pcgrad/cos_before".into(), s.cos_before / k);
+            merged.insert("pcgrad/cos_after".into(), s.cos_after / k);
+            merged.insert("pcgrad/projected_share".into(), s.projected as f64 / k);
+            merged.insert("perf/exchange_seconds".into(), s.exchange_seconds);
+            merged.insert("perf/iteration_seconds".into(), t0.elapsed().as_secs_f64());
+            metrics.log(it, &merged).map_err(|e| e.to_string())?;
+            summary.cos_before = s.cos_before / k;
+            summary.cos_after = s.cos_after / k;
+            if let Some(p) = &progress {
+                p.update(
+                    it + 1,
+                    &format!(
+                        "cos {:+.3} -> {:+.3} | walk r {:.4} | recover r {:.4} | exchange {:.2} s",
+                        s.cos_before / k,
+                        s.cos_after / k,
+                        merged.get("walk/reward/task").copied().unwrap_or(f64::NAN),
+                        merged
+                            .get("recover/reward/task")
+                            .or(merged.get("recover/reward/total"))
+                            .copied()
+                            .unwrap_or(f64::NAN),
+                        s.exchange_seconds
+                    ),
+                );
+            }
+        }
+        summary.iterations_done = it + 1;
+        let late = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
+        let late = share(ac.exchange.as_mut(), f64::from(u8::from(late)))? > 0.0;
+        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || late {
+            save_worker(&ac, &env.amp_env.amp, &worker_ckpts, it + 1)?;
+            ac.exchange.barrier().map_err(|e| e.to_string())?;
+            if rank == 0 {
+                save_actor(&ac, &actor_ckpts, it + 1)?;
+            }
+            ac.exchange.barrier().map_err(|e| e.to_string())?;
+        }
+        if late {
+            break;
+        }
+    }
+    Ok((rank == 0).then_some(summary))
+}
+
+/// The complete checkpoint of `iteration`; an error names the folder when it is missing.
+fn checkpoint_at(ckpts: &Checkpoints, iteration: u64) -> Result<PathBuf, String> {
+    ckpts
+        .list()
+        .into_iter()
+        .find(|(it, _)| *it == iteration)
+        .map(|(_, d)| d)
+        .ok_or_else(|| format!("no complete checkpoint of iteration {iteration}"))
+}
+
+fn save_actor(ac: &SharedAc, ckpts: &Checkpoints, iteration: u64) -> Result<(), String> {
+    ckpts
+        .save(
+            iteration,
+            &[
+                (
+                    "student.safetensors",
+                    ahc_nn::checkpoint::to_bytes(ac.actor())?,
+                ),
+                ("optimizer.bpk", optim_bytes(&ac.actor_optim)?),
+                ("student_norm.json", norm_bytes(&ac.actor_norm)),
+                ("iteration.txt", iteration.to_string().into_bytes()),
+            ],
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn save_worker(
+    ac: &SharedAc,
+    amp: &Amp,
+    ckpts: &Checkpoints,
+    iteration: u64,
+) -> Result<(), String> {
+    ckpts
+        .save(
+            iteration,
+            &[
+                (
+                    "critics.safetensors",
+                    ahc_nn::checkpoint::to_bytes(ac.critics())?,
+                ),
+                ("critic_optimizer.bpk", optim_bytes(&ac.critic_optim)?),
+                ("critic_norm.json", norm_bytes(&ac.critic_norm)),
+                (
+                    "discriminator.safetensors",
+                    ahc_nn::checkpoint::to_bytes(amp.disc.as_ref().expect("discriminator"))?,
+                ),
+                ("discriminator_optimizer.bpk", amp.optimizer_bytes()?),
+                ("amp_norm.json", norm_bytes(&amp.norm)),
+            ],
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn load_worker(ac: &mut SharedAc, amp: &mut Amp, dir: &Path) -> Result<(), String> {
+    let p = dir.join("critics.safetensors");
+    let critics: Critics = ac.critics.take().expect("critics present");
+    ac.critics =
+        Some(ahc_nn::checkpoint::from_bytes(critics, read(&p)?, &p).map_err(|e| e.to_string())?);
+    load_optim(&mut ac.critic_optim, &dir.join("critic_optimizer.bpk"))?;
+    ac.critic_norm = read_norm(dir, "critic_norm.json", ac.critic_norm.dim)?;
+    ac.sync_pending_norms();
+    let p = dir.join("discriminator.safetensors");
+    let disc = amp.disc.take().expect("discriminator present");
+    amp.disc =
+        Some(ahc_nn::checkpoint::from_bytes(disc, read(&p)?, &p).map_err(|e| e.to_string())?);
+    amp.load_optimizer(&dir.join("discriminator_optimizer.bpk"))?;
+    amp.norm = read_norm(dir, "amp_norm.json", amp.norm.dim)?;
+    amp.refresh_scorer();
+    Ok(())
+}

@@ -1,0 +1,183 @@
+//! Settings of stage 2b, multi-task fine-tuning (`ahc finetune`); written to the run's
+//! `config.toml`.
+
+use std::path::{Path, PathBuf};
+
+use ahc_env::{EnvConfig, SceneKind};
+use ahc_nn::NetConfig;
+use ahc_rl::ppo::PpoConfig;
+use serde::{Deserialize, Serialize};
+
+use crate::amp::AmpConfig;
+use crate::distill_config::DistillConfig;
+use crate::run_setup::read_config;
+use crate::shared_ac::CriticMode;
+use crate::teacher_run::{Preset, TrainConfig};
+
+/// Gradient surgery between the walk and recover actor gradients.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurgeryMode {
+    /// Plain sum (the "noPC" ablation).
+    Off,
+    /// If the gradients conflict, project one (chosen at random each update) onto the normal
+    /// plane of the other (the paper).
+    OneRandom,
+    /// Project both (Yu et al.'s PCGrad for two tasks).
+    Symmetric,
+}
+
+impl From<SurgeryMode> for ahc_rl::pcgrad::Surgery {
+    fn from(m: SurgeryMode) -> Self {
+        match m {
+            SurgeryMode::Off => Self::Off,
+            SurgeryMode::OneRandom => Self::OneRandom,
+            SurgeryMode::Symmetric => Self::Symmetric,
+        }
+    }
+}
+
+/// The paper's Table 2 rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ablation {
+    /// Shared critic, no PCGrad.
+    ScNopc,
+    /// Shared critic, PCGrad.
+    ScPc,
+    /// Behavior critics, no PCGrad.
+    BcNopc,
+    /// Behavior critics, PCGrad (AHC).
+    BcPc,
+}
+
+impl Ablation {
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "sc-nopc" => Ok(Self::ScNopc),
+            "sc-pc" => Ok(Self::ScPc),
+            "bc-nopc" => Ok(Self::BcNopc),
+            "bc-pc" => Ok(Self::BcPc),
+            _ => Err(format!(
+                "--ablation {s}: expected sc-nopc, sc-pc, bc-nopc or bc-pc"
+            )),
+        }
+    }
+
+    pub fn settings(self) -> (CriticMode, SurgeryMode) {
+        match self {
+            Self::ScNopc => (CriticMode::Shared, SurgeryMode::Off),
+            Self::ScPc => (CriticMode::Shared, SurgeryMode::OneRandom),
+            Self::BcNopc => (CriticMode::Behavior, SurgeryMode::Off),
+            Self::BcPc => (CriticMode::Behavior, SurgeryMode::OneRandom),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FinetuneConfig {
+    pub preset: String,
+    pub seed: u64,
+    /// The distillation run whose student starts the shared actor.
+    pub from: PathBuf,
+    pub iterations: u64,
+    /// Envs per task worker (each extra MPI rank of a task adds as many).
+    pub envs_per_task: usize,
+    /// Adam's learning rate for the shared actor (paper: 1e-4).
+    pub actor_learning_rate: f64,
+    /// PPO settings; `learning_rate` is the critics'; the adaptive rate is off (the actor's rate
+    /// must be the same on every worker).
+    pub ppo: PpoConfig,
+    pub surgery: SurgeryMode,
+    pub critics: CriticMode,
+    /// Weights of the recovery reward groups in the multi-critic advantage (behavior critics)
+    /// or in the summed reward (shared critic).
+    pub recover_group_weights: Vec<f32>,
+    pub checkpoint_every: u64,
+    pub keep_checkpoints: usize,
+    /// Simulation threads per worker (0 = one per core, shared by the workers).
+    pub threads: usize,
+    /// Critic and discriminator sizes (the actor's come from the student).
+    pub net: NetConfig,
+    /// The student's network (to rebuild the actor).
+    pub student_net: NetConfig,
+    pub walk_env: EnvConfig,
+    pub recover_env: EnvConfig,
+    pub walk_amp: AmpConfig,
+    pub recover_amp: AmpConfig,
+}
+
+impl FinetuneConfig {
+    /// A preset for the distillation run `from`: its envs moved onto the terrain grid with the
+    /// curriculum, the teachers' AMP settings.
+    pub fn preset(preset: Preset, from: &Path) -> Result<Self, String> {
+        let d: DistillConfig = read_config(from)?;
+        let w: TrainConfig = read_config(&d.walk_teacher)?;
+        let r: TrainConfig = read_config(&d.recover_teacher)?;
+        let (mut walk_env, mut recover_env) = (d.walk_env.clone(), d.recover_env.clone());
+        walk_env.scene = SceneKind::Grid;
+        recover_env.scene = SceneKind::Grid;
+        let (name, envs, iterations, keep) = match preset {
+            Preset::Paper => ("paper", 4096, 5000, 5),
+            Preset::Cpu => ("cpu", 64, 100, 3),
+        };
+        let ppo = PpoConfig {
+            adaptive_lr: false,
+            ..r.ppo.clone()
+        };
+        Ok(Self {
+            preset: name.into(),
+            seed: 0,
+            from: from.to_path_buf(),
+            iterations,
+            envs_per_task: envs,
+            actor_learning_rate: 1e-4,
+            ppo: PpoConfig {
+                group_weights: Vec::new(),
+                ..ppo
+            },
+            surgery: SurgeryMode::OneRandom,
+            critics: CriticMode::Behavior,
+            recover_group_weights: r.ppo.group_weights.clone(),
+            checkpoint_every: 10,
+            keep_checkpoints: keep,
+            threads: 0,
+            net: w.net.clone(),
+            student_net: d.net.clone(),
+            walk_env,
+            recover_env,
+            walk_amp: w.amp,
+            recover_amp: r.amp,
+        })
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        self.walk_env.validate().map_err(|e| e.to_string())?;
+        self.recover_env.validate().map_err(|e| e.to_string())?;
+        self.ppo.validate()?;
+        self.net.validate().map_err(|e| e.to_string())?;
+        if self.ppo.adaptive_lr {
+            return Err(
+                "ppo.adaptive_lr must be false for fine-tuning (one actor rate for every worker)"
+                    .into(),
+            );
+        }
+        if self.envs_per_task == 0 || self.iterations == 0 || self.checkpoint_every == 0 {
+            return Err("envs_per_task, iterations and checkpoint_every must be >= 1".into());
+        }
+        if !(self.envs_per_task * self.ppo.steps_per_env).is_multiple_of(self.ppo.minibatches) {
+            return Err(format!(
+                "envs_per_task * ppo.steps_per_env = {} is not divisible by ppo.minibatches = {}",
+                self.envs_per_task * self.ppo.steps_per_env,
+                self.ppo.minibatches
+            ));
+        }
+        if !(self.actor_learning_rate > 0.0) {
+            return Err(format!(
+                "actor_learning_rate = {} must be > 0",
+                self.actor_learning_rate
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,406 @@
+//! A fine-tuning task worker's actor-critic (the paper's Algorithm 1): the one shared MoE actor
+//! (a local copy, identical on every worker) and this task's own critics.
+//!
+//! Per minibatch each worker computes the PPO loss on its own samples; its critics step
+//! locally (behavior critics) or through the exchange (shared critic, gradients averaged); its
+//! actor gradient goes to the main worker (rank 0), which averages the gradients of the ranks
+//! of each task, applies PCGrad between the walk and recover gradients, sums them, steps Adam
+//! and broadcasts the new actor parameters to every worker.
+//!
+//! # Inputs
+//! - actor obs rows `[N, H*69 + 69 + 51]` as `TeacherEnv` makes them; the actor reads the first
+//!   `H*69 + 69` (proprioception and history only), normalized by the student's normalizer from
+//!   distillation, kept fixed (so the actor is the same function on every worker and on the
+//!   robot);
+//! - critic obs `[N, 69 + 51]` (privileged: critics are not deployed), normalized by a running
+//!   normalizer of this worker.
+
+use ahc_exchange::Exchange;
+use ahc_nn::flat::{flat_grads, flat_params, set_flat_grads, set_flat_params};
+use ahc_nn::{Critics, MoeActor, NetConfig, RunningNorm, gaussian};
+use ahc_rl::pcgrad::{Surgery, surgery};
+use ahc_rl::ppo::{ActOut, ActorCritic, Minibatch, PpoConfig, UpdateStats};
+use burn::grad_clipping::GradientClippingConfig;
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use rand::Rng;
+
+use crate::tensors::{t1, t2, vals};
+
+/// Whether the critics are per behavior or one shared by both tasks (the paper's ablation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CriticMode {
+    /// One critic set per behavior, stepped locally (the paper's "BC").
+    Behavior,
+    /// One critic shared by both tasks: gradients averaged over workers ("SC").
+    Shared,
+}
+
+/// Per-iteration sums of what the exchange did (rank 0 fills the surgery part).
+#[derive(Clone, Debug, Default)]
+pub struct ExchangeStats {
+    pub updates: usize,
+    pub cos_before: f64,
+    pub cos_after: f64,
+    pub projected: usize,
+    pub exchange_seconds: f64,
+}
+
+/// One worker's view of the shared actor and its own critics.
+pub struct SharedAc {
+    pub actor: Option<MoeActor>,
+    pub actor_optim: ModuleOptimizer,
+    pub critics: Option<Critics>,
+    pub critic_optim: ModuleOptimizer,
+    /// The student's normalizer (fixed).
+    pub actor_norm: RunningNorm,
+    pub critic_norm: RunningNorm,
+    pending_critic_norm: RunningNorm,
+    pub exchange: Box<dyn Exchange>,
+    /// Task (0 walk, 1 recover) of every rank.
+    pub rank_tasks: Vec<usize>,
+    pub surgery: Surgery,
+    pub critic_mode: CriticMode,
+    pub actor_learning_rate: f64,
+    /// Surgery's random choice (rank 0), seeded.
+    pub surgery_rng: rand_pcg::Pcg64,
+    pub stats: ExchangeStats,
+    /// Width of the rows the env gives (teacher layout) and of the actor's part.
+    env_actor_dim: usize,
+    actor_dim: usize,
+    critic_dim: usize,
+    action_dim: usize,
+    groups: usize,
+    rollout_log_std: Vec<f32>,
+    inference: Option<(MoeActor, Critics)>,
+    /// An exchange failure, reported by the driver after the iteration.
+    pub error: Option<String>,
+}
+
+/// Everything [`SharedAc::new`] needs.
+pub struct SharedAcParts {
+    pub actor: MoeActor,
+    pub actor_norm: RunningNorm,
+    pub net: NetConfig,
+    pub env_actor_dim: usize,
+    pub critic_dim: usize,
+    pub groups: usize,
+    pub exchange: Box<dyn Exchange>,
+    pub rank_tasks: Vec<usize>,
+    pub surgery: Surgery,
+    pub critic_mode: CriticMode,
+    pub actor_learning_rate: f64,
+    pub max_grad_norm: f32,
+    pub seed: u64,
+}
+
+fn adam(max_grad_norm: f32) -> ModuleOptimizer {
+    AdamConfig::new()
+        .with_grad_clipping(Some(GradientClippingConfig::Norm(max_grad_norm)))
+        .init()
+}
+
+impl SharedAc {
+    /// The critics start from the same seeded weights on every worker in shared mode.
+    pub fn new(p: SharedAcParts) -> Self {
+        let device = ahc_nn::autodiff_device();
+        let critics = ahc_nn::flat::seeded_init(
+            Critics::new(&p.net, p.critic_dim, p.groups, &device),
+            p.seed ^ 0xc417_1c5,
+        );
+        let actor_dim = p.actor.input_dim;
+        let action_dim = p.actor.action_dim;
+        let rollout_log_std = vals(p.actor.log_std());
+        use rand::SeedableRng;
+        Self {
+            actor: Some(p.actor),
+            actor_optim: adam(p.max_grad_norm),
+            critics: Some(critics),
+            critic_optim: adam(p.max_grad_norm),
+            actor_norm: p.actor_norm,
+            critic_norm: RunningNorm::new(p.critic_dim),
+            pending_critic_norm: RunningNorm::new(p.critic_dim),
+            exchange: p.exchange,
+            rank_tasks: p.rank_tasks,
+            surgery: p.surgery,
+            critic_mode: p.critic_mode,
+            actor_learning_rate: p.actor_learning_rate,
+            surgery_rng: rand_pcg::Pcg64::seed_from_u64(p.seed ^ 0x9c0d_5eed),
+            stats: ExchangeStats::default(),
+            env_actor_dim: p.env_actor_dim,
+            actor_dim,
+            critic_dim: p.critic_dim,
+            action_dim,
+            groups: p.groups,
+            rollout_log_std,
+            inference: None,
+            error: None,
+        }
+    }
+
+    pub fn actor(&self) -> &MoeActor {
+        self.actor.as_ref().expect("actor present between updates")
+    }
+
+    pub fn critics(&self) -> &Critics {
+        self.critics
+            .as_ref()
+            .expect("critics present between updates")
+    }
+
+    /// Makes the pending critic statistics equal to the ones in use (after loading).
+    pub fn sync_pending_norms(&mut self) {
+        self.pending_critic_norm = self.critic_norm.clone();
+    }
+
+    /// The actor part of env rows `[n, env_actor_dim]`, normalized: `[n, actor_dim]`.
+    fn actor_rows(&self, rows: &[f32]) -> Vec<f32> {
+        let n = rows.len() / self.env_actor_dim;
+        let mut x = Vec::with_capacity(n * self.actor_dim);
+        for r in rows.chunks_exact(self.env_actor_dim) {
+            x.extend_from_slice(&r[..self.actor_dim]);
+        }
+        self.actor_norm.normalize(&mut x);
+        x
+    }
+
+    /// Rank 0: the task gradients (mean over each task's ranks), surgery, sum.
+    fn combine(&mut self, all: Vec<Vec<f32>>) -> Vec<f32> {
+        let len = all[0].len();
+        let mut task = [vec![0.0f32; len], vec![0.0f32; len]];
+        let mut count = [0usize; 2];
+        for (r, g) in all.iter().enumerate() {
+            let t = self.rank_tasks[r];
+            count[t] += 1;
+            for (a, b) in task[t].iter_mut().zip(g) {
+                *a += b;
+            }
+        }
+        for t in 0..2 {
+            if count[t] > 1 {
+                let k = 1.0 / count[t] as f32;
+                task[t].iter_mut().for_each(|v| *v *= k);
+            }
+        }
+        let mut out = vec![0.0f32; len];
+        let [gw, gr] = &mut task;
+        let st = surgery(gw, gr, self.surgery, &mut self.surgery_rng, &mut out);
+        self.stats.cos_before += st.cos_before;
+        self.stats.cos_after += st.cos_after;
+        self.stats.projected += usize::from(st.projected);
+        out
+    }
+
+    fn exchange_actor(
+        &mut self,
+        actor: MoeActor,
+        mut grads: GradientsParams,
+    ) -> Result<MoeActor, String> {
+        let t0 = std::time::Instant::now();
+        let flat = flat_grads(&actor, &grads);
+        let gathered = self.exchange.gather(&flat).map_err(|e| e.to_string())?;
+        let (actor, mut params) = match gathered {
+            Some(all) => {
+                let combined = self.combine(all);
+                set_flat_grads(&actor, &mut grads, &combined)?;
+                let actor = self
+                    .actor_optim
+                    .step(self.actor_learning_rate, actor, grads);
+                let p = flat_params(&actor);
+                (actor, p)
+            }
+            None => {
+                let n = flat.len();
+                (actor, vec![0.0f32; n])
+            }
+        };
+        self.exchange
+            .broadcast(&mut params)
+            .map_err(|e| e.to_string())?;
+        let actor = if self.exchange.rank() == 0 {
+            actor
+        } else {
+            set_flat_params(actor, &params)?
+        };
+        self.stats.exchange_seconds += t0.elapsed().as_secs_f64();
+        Ok(actor)
+    }
+
+    fn exchange_critics(
+        &mut self,
+        critics: Critics,
+        mut grads: GradientsParams,
+        lr: f64,
+    ) -> Result<Critics, String> {
+        let t0 = std::time::Instant::now();
+        let flat = flat_grads(&critics, &grads);
+        let gathered = self.exchange.gather(&flat).map_err(|e| e.to_string())?;
+        let (critics, mut params) = match gathered {
+            Some(all) => {
+                let k = 1.0 / all.len() as f32;
+                let mut mean = vec![0.0f32; flat.len()];
+                for g in &all {
+                    for (a, b) in mean.iter_mut().zip(g) {
+                        *a += k * b;
+                    }
+                }
+                set_flat_grads(&critics, &mut grads, &mean)?;
+                let critics = self.critic_optim.step(lr, critics, grads);
+                let p = flat_params(&critics);
+                (critics, p)
+            }
+            None => (critics, vec![0.0f32; flat.len()]),
+        };
+        self.exchange
+            .broadcast(&mut params)
+            .map_err(|e| e.to_string())?;
+        let critics = if self.exchange.rank() == 0 {
+            critics
+        } else {
+            set_flat_params(critics, &params)?
+        };
+        self.stats.exchange_seconds += t0.elapsed().as_secs_f64();
+        Ok(critics)
+    }
+}
+
+fn box_muller(rng: &mut dyn rand::RngCore) -> f32 {
+    let u1: f64 = rng.random::<f64>().max(1e-12);
+    let u2: f64 = rng.random();
+    ((-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()) as f32
+}
+
+impl ActorCritic for SharedAc {
+    fn act(
+        &mut self,
+        actor_obs: &[f32],
+        critic_obs: &[f32],
+        rng: &mut dyn rand::RngCore,
+    ) -> ActOut {
+        let n = actor_obs.len() / self.env_actor_dim;
+        if self.inference.is_none() {
+            self.critic_norm = self.pending_critic_norm.clone();
+            self.inference = Some((self.actor().valid(), self.critics().valid()));
+            self.rollout_log_std = vals(self.actor().log_std());
+        }
+        self.pending_critic_norm.update(critic_obs);
+        let a = self.actor_rows(actor_obs);
+        let mut c = critic_obs.to_vec();
+        self.critic_norm.normalize(&mut c);
+        let dev = ahc_nn::device();
+        let (actor, critics) = self.inference.as_ref().expect("set above");
+        let (mean, _) = actor.forward(t2(&a, n, self.actor_dim, &dev));
+        let mean = vals(mean);
+        let values = vals(critics.forward(t2(&c, n, self.critic_dim, &dev)));
+        let ls = &self.rollout_log_std;
+        let mut actions = vec![0.0f32; n * self.action_dim];
+        let mut log_prob = vec![0.0f32; n];
+        for i in 0..n {
+            let mut lp = 0.0f32;
+            for k in 0..self.action_dim {
+                let z = box_muller(rng);
+                actions[i * self.action_dim + k] = mean[i * self.action_dim + k] + ls[k].exp() * z;
+                lp += -0.5 * z * z - ls[k] - gaussian::HALF_LN_2PI;
+            }
+            log_prob[i] = lp;
+        }
+        ActOut {
+            actions,
+            mean,
+            log_prob,
+            values,
+        }
+    }
+
+    fn values(&mut self, critic_obs: &[f32]) -> Vec<f32> {
+        let n = critic_obs.len() / self.critic_dim;
+        let mut c = critic_obs.to_vec();
+        self.critic_norm.normalize(&mut c);
+        let dev = ahc_nn::device();
+        let x = t2(&c, n, self.critic_dim, &dev);
+        match &self.inference {
+            Some((_, cr)) => vals(cr.forward(x)),
+            None => vals(self.critics().valid().forward(x)),
+        }
+    }
+
+    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
+        self.inference = None;
+        let dev = ahc_nn::autodiff_device();
+        let m = mb.advantages.len();
+        let a = self.actor_rows(&mb.actor_obs);
+        let mut c = mb.critic_obs.clone();
+        self.critic_norm.normalize(&mut c);
+        let actor = self.actor.take().expect("actor present");
+        let critics = self.critics.take().expect("critics present");
+
+        let (mean, _) = actor.forward(t2(&a, m, self.actor_dim, &dev)); // [M, A]
+        let log_std = actor.log_std();
+        let lp = gaussian::log_prob(
+            mean.clone(),
+            log_std.clone(),
+            t2(&mb.actions, m, self.action_dim, &dev),
+        );
+        let ratio = (lp - t1(&mb.old_log_prob, &dev)).exp();
+        let adv = t1(&mb.advantages, &dev);
+        let s1 = ratio.clone() * adv.clone();
+        let s2 = ratio.clamp(1.0 - cfg.clip, 1.0 + cfg.clip) * adv;
+        let surrogate = -s1.min_pair(s2).mean();
+        let values = critics.forward(t2(&c, m, self.critic_dim, &dev)); // [M, G]
+        let returns = t2(&mb.returns, m, self.groups, &dev);
+        let old_v = t2(&mb.old_values, m, self.groups, &dev);
+        let err = (values.clone() - returns.clone()).square();
+        let per_group = if cfg.clipped_value_loss {
+            let clipped = old_v.clone() + (values - old_v).clamp(-cfg.clip, cfg.clip);
+            err.max_pair((clipped - returns).square()).mean_dim(0)
+        } else {
+            err.mean_dim(0)
+        };
+        let value_loss = per_group.clone().sum();
+        let entropy = gaussian::entropy(log_std.clone());
+        let loss = surrogate.clone() + value_loss.mul_scalar(cfg.value_coef)
+            - entropy.clone().mul_scalar(cfg.entropy_coef);
+        let kl = gaussian::kl(
+            t2(&mb.old_mean, m, self.action_dim, &dev),
+            t1(&self.rollout_log_std, &dev),
+            mean.detach(),
+            log_std.detach(),
+        )
+        .mean();
+
+        let mut g = loss.backward();
+        let g_actor = GradientsParams::from_module(&mut g, &actor);
+        let g_critic = GradientsParams::from_module(&mut g, &critics);
+        let (critics_before, actor_before) = (critics.clone(), actor.clone());
+        let critics = match self.critic_mode {
+            CriticMode::Behavior => Ok(self.critic_optim.step(lr, critics, g_critic)),
+            CriticMode::Shared => self.exchange_critics(critics, g_critic, lr),
+        };
+        let actor = self.exchange_actor(actor, g_actor);
+        match (critics, actor) {
+            (Ok(cr), Ok(ac)) => {
+                self.critics = Some(cr);
+                self.actor = Some(ac);
+            }
+            (cr, ac) => {
+                // The workers are out of step: keep what can be kept; the driver stops the run
+                // with this error after the iteration.
+                let e = match (&cr, &ac) {
+                    (Err(e), _) | (_, Err(e)) => e.clone(),
+                    _ => unreachable!("one of them failed"),
+                };
+                self.error.get_or_insert(e);
+                self.critics = Some(cr.unwrap_or(critics_before));
+                self.actor = Some(ac.unwrap_or(actor_before));
+            }
+        }
+        self.stats.updates += 1;
+        UpdateStats {
+            surrogate_loss: f64::from(vals(surrogate)[0]),
+            value_loss: vals(per_group).into_iter().map(f64::from).collect(),
+            entropy: f64::from(vals(entropy)[0]),
+            kl: f64::from(vals(kl)[0]),
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! Any trained run as an evaluation policy: a teacher (`ahc train`; reads its privileged
+//! observation, single-behavior) or a student (`ahc distill` / `ahc finetune`; proprioception
+//! only, multi-behavior, through the deployable `PolicySpec`).
+
+use std::path::Path;
+
+use ahc_eval::{EvalPolicy, PolicyInput};
+use ahc_train::teacher_policy::TeacherPolicy;
+use anyhow::{Result, anyhow};
+
+/// What kind of run a directory holds.
+pub enum Loaded {
+    /// A teacher and the task it was trained for.
+    Teacher(TeacherEval, ahc_env::TaskKind),
+    /// A distilled or fine-tuned student.
+    Student(ahc_deploy::SpecPolicy),
+}
+
+/// A teacher behind `EvalPolicy`.
+pub struct TeacherEval {
+    teacher: TeacherPolicy,
+    name: String,
+    row: Vec<f32>,
+}
+
+impl EvalPolicy for TeacherEval {
+    fn act(&mut self, x: &PolicyInput) -> Result<Vec<f32>, String> {
+        let (hd, d, p) = (
+            x.history.len() / x.n.max(1),
+            x.obs.len() / x.n.max(1),
+            x.privileged.len() / x.n.max(1),
+        );
+        self.row.clear();
+        for i in 0..x.n {
+            self.row.extend_from_slice(&x.history[i * hd..(i + 1) * hd]);
+            self.row.extend_from_slice(&x.obs[i * d..(i + 1) * d]);
+            self.row
+                .extend_from_slice(&x.privileged[i * p..(i + 1) * p]);
+        }
+        Ok(self.teacher.mean(&self.row))
+    }
+    fn multi_behavior(&self) -> bool {
+        false
+    }
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+}
+
+/// Loads the newest checkpoint of `run` as a policy.
+pub fn load(run: &Path) -> Result<Loaded> {
+    let name = run.file_name().map_or_else(
+        || run.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let text = std::fs::read_to_string(run.join("config.toml")).map_err(|e| {
+        anyhow!(
+            "{}: {e} (is it a run directory?)",
+            run.join("config.toml").display()
+        )
+    })?;
+    if toml::from_str::<ahc_train::teacher_run::TrainConfig>(&text).is_ok() {
+        let teacher = TeacherPolicy::load(run).map_err(|e| anyhow!(e))?;
+        let task = teacher.cfg.env.task;
+        return Ok(Loaded::Teacher(
+            TeacherEval {
+                teacher,
+                name: format!("{name} (teacher)"),
+                row: Vec::new(),
+            },
+            task,
+        ));
+    }
+    let (spec, _) = ahc_train::export::load_student_spec(run).map_err(|e| anyhow!(e))?;
+    Ok(Loaded::Student(ahc_deploy::SpecPolicy::new(spec, name)))
+}

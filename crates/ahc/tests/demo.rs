@@ -1,0 +1,50 @@
+//! `ahc demo --minutes 2`: the whole pipeline end to end in the test suite, its report and the
+//! deployable bundle exist, the Table 1 layout lists every stage, and an existing output folder
+//! is not replaced without --force.
+
+use std::process::Command;
+
+#[test]
+fn demo_runs_the_whole_pipeline_in_two_minutes() {
+    let out = std::env::temp_dir().join(format!("ahc-demo-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let run = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_ahc"))
+            .args(["demo", "--minutes", "2", "--eval-envs", "2", "--out"])
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("README.md")).unwrap();
+    for name in [
+        "teacher-walk",
+        "teacher-recover",
+        "student",
+        "ahc",
+        "AHC (paper",
+    ] {
+        assert!(md.contains(name), "{name} missing from the report:\n{md}");
+    }
+    assert!(
+        md.contains("cannot reach"),
+        "the report states the budget's limits"
+    );
+    for f in [
+        "teacher-walk/report/episode_return.png",
+        "teacher-recover/report/standing.png",
+        "student/report/distill_loss.png",
+        "ahc/report/gradient_cosine.png",
+        "bundle/policy.onnx",
+        "bundle/deploy.json",
+    ] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    // A second run refuses to overwrite.
+    let o = run(&[]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    let _ = std::fs::remove_dir_all(&out);
+}
