@@ -2,47 +2,27 @@
 //! the same folder, which is synced and renamed over the target, so a reader sees the old file
 //! or the whole new one, never a part.
 
-use std::fs;
-use std::io::Write;
 use std::path::Path;
 
 use crate::error::{DeployError, Result};
 
-/// Writes `bytes` to `path` atomically; errors name the file that failed.
+/// Writes `bytes` to `path` atomically (`ahc_run::atomic::replace`: temporary file beside it,
+/// synced, renamed; the folder must exist); errors name the file that failed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io = |p: &Path| {
-        let p = p.to_path_buf();
-        move |source| DeployError::Io { path: p, source }
-    };
-    let Some(name) = path.file_name() else {
-        return Err(io(path)(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a file path",
-        )));
-    };
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    let written = fs::File::create(&tmp)
-        .and_then(|mut f| {
-            f.write_all(bytes)?;
-            f.sync_all()
-        })
-        .map_err(io(&tmp));
-    if let Err(e) = written {
-        let _ = fs::remove_file(&tmp);
-        return Err(e);
-    }
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        io(path)(e)
+    ahc_run::atomic::replace(path, bytes).map_err(|e| match e {
+        ahc_run::RunError::Io { path, source } => DeployError::Io { path, source },
+        ahc_run::RunError::Invalid { path, reason } => DeployError::Io {
+            path,
+            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, reason),
+        },
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs;
+    use std::path::PathBuf;
 
     #[test]
     fn replaces_the_file_and_leaves_no_temporary() {

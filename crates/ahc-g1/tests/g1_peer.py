@@ -267,7 +267,9 @@ def robot(a):
             next_t += period
             if next_t < now:
                 next_t = now + period
-        taken = ddspy_take(r._ref, mask, 64)
+        # A few commands per pass: parsing in Python is slow, and a long batch would delay the
+        # next state past the runtime's 20 ms watchdog (the robot must publish on time).
+        taken = ddspy_take(r._ref, mask, 4)
         for raw, info in taken if not isinstance(taken, int) else []:
             if not info.valid_data:
                 continue

@@ -103,7 +103,13 @@ fn runtime_drives_the_peer_robot_and_damps_when_state_stops() {
     let _serial = serial();
     let domain = 17;
     let transport = Transport::open("lo", domain).unwrap();
-    let config = G1Config::default();
+    // A 60 ms watchdog: the Python peer cannot hold 500 Hz to within 20 ms on a loaded 2-core
+    // machine (seen: 22 ms gaps), and a spurious early damping is not what this test is about;
+    // the state machine's 20 ms default is tested exactly in the controller's unit tests.
+    let config = G1Config {
+        watchdog_timeout: 0.06,
+        ..G1Config::default()
+    };
     let control = Control::new();
     let mut peer = Peer::spawn(&[
         "robot",
@@ -198,7 +204,7 @@ fn runtime_drives_the_peer_robot_and_damps_when_state_stops() {
     let age = damp.state_age.unwrap_or(f64::NAN);
     let limit = f64::from(config.watchdog_timeout) + 2.0 / f64::from(config.command_hz) + 0.003;
     assert!(
-        age > 0.020 && age <= limit,
+        age > f64::from(config.watchdog_timeout) && age <= limit,
         "damped at a state age of {age} s (limit {limit} s)"
     );
     // And the robot saw it: damping commands (kp 0, kd 8) after its last state.
@@ -211,7 +217,7 @@ fn runtime_drives_the_peer_robot_and_damps_when_state_stops() {
         .as_f64()
         .unwrap_or(f64::NAN);
     assert!(
-        seen_ms < 60.0,
+        seen_ms < 1e3 * f64::from(config.watchdog_timeout) + 40.0,
         "peer saw damping {seen_ms} ms after its last state"
     );
     eprintln!(

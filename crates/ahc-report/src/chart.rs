@@ -155,16 +155,13 @@ impl Chart {
     }
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
+/// Writes `bytes` to `path` atomically, creating its folder (`ahc_run::atomic::write`).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
-    }
-    let tmp = path.with_extension(format!(
-        "{}.tmp{}",
-        path.extension().and_then(|e| e.to_str()).unwrap_or(""),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).map_err(|e| ReportError::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| ReportError::io(path, e))
+    ahc_run::atomic::write(path, bytes).map_err(|e| match e {
+        ahc_run::RunError::Io { path, source } => ReportError::Io { path, source },
+        ahc_run::RunError::Invalid { path, reason } => ReportError::Draw {
+            path,
+            message: reason,
+        },
+    })
 }

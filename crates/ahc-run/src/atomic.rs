@@ -21,12 +21,31 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| RunError::io(dir, e))?;
     }
+    replace(path, bytes)
+}
+
+/// Replaces `path` atomically; its folder must exist. On failure the temporary file is removed
+/// and the target is untouched.
+pub fn replace(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
+    if path.file_name().is_none() {
+        return Err(RunError::Invalid {
+            path: path.to_path_buf(),
+            reason: "not a file path".into(),
+        });
+    }
     let tmp = temp_path(path);
-    let mut f = std::fs::File::create(&tmp).map_err(|e| RunError::io(&tmp, e))?;
-    f.write_all(bytes).map_err(|e| RunError::io(&tmp, e))?;
-    f.sync_all().map_err(|e| RunError::io(&tmp, e))?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| RunError::io(path, e))
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        f.write_all(bytes)?;
+        f.sync_all()
+    });
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(RunError::io(&tmp, e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        RunError::io(path, e)
+    })
 }
 
 #[cfg(test)]
