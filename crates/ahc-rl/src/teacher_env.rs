@@ -37,24 +37,41 @@ impl TeacherEnv {
 
     fn gather(&mut self) {
         let n = self.env.num_envs();
-        let (h, d, p) = (
-            self.env.history_len(),
-            self.env.obs_dim(),
-            self.env.privileged_dim(),
+        write_actor_rows(
+            &self.env.history,
+            &self.env.obs,
+            &self.env.privileged,
+            n,
+            &mut self.actor_obs,
         );
-        let (a, c) = (h * d + d + p, d + p);
+        let (d, p) = (self.env.obs_dim(), self.env.privileged_dim());
         for i in 0..n {
-            let hist = &self.env.history[i * h * d..(i + 1) * h * d];
-            let obs = &self.env.obs[i * d..(i + 1) * d];
-            let pr = &self.env.privileged[i * p..(i + 1) * p];
-            let row = &mut self.actor_obs[i * a..(i + 1) * a];
-            row[..h * d].copy_from_slice(hist);
-            row[h * d..h * d + d].copy_from_slice(obs);
-            row[h * d + d..].copy_from_slice(pr);
-            let crow = &mut self.critic_obs[i * c..(i + 1) * c];
-            crow[..d].copy_from_slice(obs);
-            crow[d..].copy_from_slice(pr);
+            let crow = &mut self.critic_obs[i * (d + p)..(i + 1) * (d + p)];
+            crow[..d].copy_from_slice(&self.env.obs[i * d..(i + 1) * d]);
+            crow[d..].copy_from_slice(&self.env.privileged[i * p..(i + 1) * p]);
         }
+    }
+}
+
+/// The teacher's actor rows `[n, H*D + D + P]` (history ++ proprioception ++ privileged) from
+/// an env's `history [n, H*D]`, `obs [n, D]` and `privileged [n, P]`, written into `out`
+/// (resized to fit).
+pub fn write_actor_rows(
+    history: &[f32],
+    obs: &[f32],
+    privileged: &[f32],
+    n: usize,
+    out: &mut Vec<f32>,
+) {
+    let k = n.max(1);
+    let (hd, d, p) = (history.len() / k, obs.len() / k, privileged.len() / k);
+    let a = hd + d + p;
+    out.resize(n * a, 0.0);
+    for i in 0..n {
+        let row = &mut out[i * a..(i + 1) * a];
+        row[..hd].copy_from_slice(&history[i * hd..(i + 1) * hd]);
+        row[hd..hd + d].copy_from_slice(&obs[i * d..(i + 1) * d]);
+        row[hd + d..].copy_from_slice(&privileged[i * p..(i + 1) * p]);
     }
 }
 

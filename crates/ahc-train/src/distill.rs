@@ -31,6 +31,7 @@ use rand::seq::SliceRandom;
 
 use crate::distill_config::DistillConfig;
 use crate::distill_loss::mse_and_kl;
+use crate::ppo_loss::standard_normal;
 use crate::run_setup::{norm_bytes, open_run, read_norm};
 use crate::student::{Student, student_rows};
 use crate::teacher_policy::TeacherPolicy;
@@ -49,14 +50,6 @@ struct Samples {
     label: Vec<u8>,
     /// Pool per sample.
     pool: Vec<u8>,
-}
-
-/// Base height above the ground under it [m], per env.
-pub fn base_heights(env: &VecEnv) -> Vec<f32> {
-    env.slots()
-        .iter()
-        .map(|s| (s.sim.state().base_pos[2] - s.origin[2]) as f32)
-        .collect()
 }
 
 /// Which teacher labels each state: 0 (walk) above the threshold, else 1 (recover).
@@ -152,7 +145,7 @@ pub fn distill(
                 let rows = student_rows(&pool.env.history, &pool.env.obs, n); // [n, student_w]
                 student.norm.update(&rows);
                 let (mean, _) = student.infer(&rows);
-                let label = select_teacher(&base_heights(&pool.env), cfg.height_threshold);
+                let label = select_teacher(&pool.env.base_heights(), cfg.height_threshold);
                 let mut target = vec![0.0f32; n * a];
                 let mut target_ls = vec![0.0f32; n * a];
                 for (b, teacher) in teachers.iter().enumerate() {
@@ -174,7 +167,7 @@ pub fn distill(
                 let mut actions = mean;
                 if cfg.sample_actions {
                     for (j, v) in actions.iter_mut().enumerate() {
-                        *v += log_std_s[j % a].exp() * normal(&mut rng);
+                        *v += log_std_s[j % a].exp() * standard_normal(&mut rng);
                     }
                 }
                 let ts = std::time::Instant::now();
@@ -262,12 +255,6 @@ pub fn distill(
         }
     }
     Ok(summary)
-}
-
-fn normal(rng: &mut impl Rng) -> f32 {
-    let u1: f64 = rng.random::<f64>().max(1e-12);
-    let u2: f64 = rng.random();
-    ((-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()) as f32
 }
 
 /// `epochs` passes of `minibatches` Adam steps over the samples.

@@ -11,6 +11,7 @@
 //! - [`finetune`], [`finetune_config`], [`shared_ac`], [`task_env`]: `ahc finetune`, the
 //!   task workers with their critics and discriminators, the shared actor with PCGrad.
 //! - [`export`]: the trained student as plain data (`ahc_onnx::PolicySpec`) for deployment.
+//! - [`ppo_loss`]: action sampling and the PPO minibatch loss, shared by every actor-critic.
 //! - [`run_setup`]: creating or reopening a run directory (shared by every stage).
 //! - [`student`]: the MoE student actor (proprioception only).
 //! - [`tensors`]: slices in and out of tensors.
@@ -22,6 +23,7 @@ pub mod distill_loss;
 pub mod export;
 pub mod finetune;
 pub mod finetune_config;
+pub mod ppo_loss;
 pub mod run_setup;
 pub mod shared_ac;
 pub mod student;

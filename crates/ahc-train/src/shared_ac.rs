@@ -17,15 +17,15 @@
 
 use ahc_exchange::Exchange;
 use ahc_nn::flat::{flat_grads, flat_params, set_flat_grads, set_flat_params};
-use ahc_nn::{Critics, MoeActor, NetConfig, RunningNorm, gaussian};
+use ahc_nn::{Critics, MoeActor, NetConfig, RunningNorm};
 use ahc_rl::pcgrad::{Surgery, surgery};
 use ahc_rl::ppo::{ActOut, ActorCritic, Minibatch, PpoConfig, UpdateStats};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
-use rand::Rng;
 
-use crate::tensors::{t1, t2, vals};
+use crate::ppo_loss::{ppo_loss, sample_actions};
+use crate::tensors::{t2, vals};
 
 /// Whether the critics are per behavior or one shared by both tasks (the paper's ablation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -70,8 +70,6 @@ pub struct SharedAc {
     env_actor_dim: usize,
     actor_dim: usize,
     critic_dim: usize,
-    action_dim: usize,
-    groups: usize,
     rollout_log_std: Vec<f32>,
     inference: Option<(MoeActor, Critics)>,
     /// An exchange failure, reported by the driver after the iteration.
@@ -110,7 +108,6 @@ impl SharedAc {
             p.seed ^ 0xc417_1c5,
         );
         let actor_dim = p.actor.input_dim;
-        let action_dim = p.actor.action_dim;
         let rollout_log_std = vals(p.actor.log_std());
         use rand::SeedableRng;
         Self {
@@ -131,8 +128,6 @@ impl SharedAc {
             env_actor_dim: p.env_actor_dim,
             actor_dim,
             critic_dim: p.critic_dim,
-            action_dim,
-            groups: p.groups,
             rollout_log_std,
             inference: None,
             error: None,
@@ -164,111 +159,82 @@ impl SharedAc {
         self.actor_norm.normalize(&mut x);
         x
     }
-
-    /// Rank 0: the task gradients (mean over each task's ranks), surgery, sum.
-    fn combine(&mut self, all: Vec<Vec<f32>>) -> Vec<f32> {
-        let len = all[0].len();
-        let mut task = [vec![0.0f32; len], vec![0.0f32; len]];
-        let mut count = [0usize; 2];
-        for (r, g) in all.iter().enumerate() {
-            let t = self.rank_tasks[r];
-            count[t] += 1;
-            for (a, b) in task[t].iter_mut().zip(g) {
-                *a += b;
-            }
-        }
-        for t in 0..2 {
-            if count[t] > 1 {
-                let k = 1.0 / count[t] as f32;
-                task[t].iter_mut().for_each(|v| *v *= k);
-            }
-        }
-        let mut out = vec![0.0f32; len];
-        let [gw, gr] = &mut task;
-        let st = surgery(gw, gr, self.surgery, &mut self.surgery_rng, &mut out);
-        self.stats.cos_before += st.cos_before;
-        self.stats.cos_after += st.cos_after;
-        self.stats.projected += usize::from(st.projected);
-        out
-    }
-
-    fn exchange_actor(
-        &mut self,
-        actor: MoeActor,
-        mut grads: GradientsParams,
-    ) -> Result<MoeActor, String> {
-        let t0 = std::time::Instant::now();
-        let flat = flat_grads(&actor, &grads);
-        let gathered = self.exchange.gather(&flat).map_err(|e| e.to_string())?;
-        let (actor, mut params) = match gathered {
-            Some(all) => {
-                let combined = self.combine(all);
-                set_flat_grads(&actor, &mut grads, &combined)?;
-                let actor = self
-                    .actor_optim
-                    .step(self.actor_learning_rate, actor, grads);
-                let p = flat_params(&actor);
-                (actor, p)
-            }
-            None => {
-                let n = flat.len();
-                (actor, vec![0.0f32; n])
-            }
-        };
-        self.exchange
-            .broadcast(&mut params)
-            .map_err(|e| e.to_string())?;
-        let actor = if self.exchange.rank() == 0 {
-            actor
-        } else {
-            set_flat_params(actor, &params)?
-        };
-        self.stats.exchange_seconds += t0.elapsed().as_secs_f64();
-        Ok(actor)
-    }
-
-    fn exchange_critics(
-        &mut self,
-        critics: Critics,
-        mut grads: GradientsParams,
-        lr: f64,
-    ) -> Result<Critics, String> {
-        let t0 = std::time::Instant::now();
-        let flat = flat_grads(&critics, &grads);
-        let gathered = self.exchange.gather(&flat).map_err(|e| e.to_string())?;
-        let (critics, mut params) = match gathered {
-            Some(all) => {
-                let k = 1.0 / all.len() as f32;
-                let mut mean = vec![0.0f32; flat.len()];
-                for g in &all {
-                    for (a, b) in mean.iter_mut().zip(g) {
-                        *a += k * b;
-                    }
-                }
-                set_flat_grads(&critics, &mut grads, &mean)?;
-                let critics = self.critic_optim.step(lr, critics, grads);
-                let p = flat_params(&critics);
-                (critics, p)
-            }
-            None => (critics, vec![0.0f32; flat.len()]),
-        };
-        self.exchange
-            .broadcast(&mut params)
-            .map_err(|e| e.to_string())?;
-        let critics = if self.exchange.rank() == 0 {
-            critics
-        } else {
-            set_flat_params(critics, &params)?
-        };
-        self.stats.exchange_seconds += t0.elapsed().as_secs_f64();
-        Ok(critics)
-    }
 }
 
-fn box_muller(rng: &mut dyn rand::RngCore) -> f32 {
-    let u1: f64 = rng.random::<f64>().max(1e-12);
-    let u2: f64 = rng.random();
-    ((-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()) as f32
+/// Rank 0: the task gradients (mean over each task's ranks), surgery, their sum.
+fn combine_tasks(
+    all: Vec<Vec<f32>>,
+    rank_tasks: &[usize],
+    mode: Surgery,
+    rng: &mut rand_pcg::Pcg64,
+    stats: &mut ExchangeStats,
+) -> Vec<f32> {
+    let len = all[0].len();
+    let mut task = [vec![0.0f32; len], vec![0.0f32; len]];
+    let mut count = [0usize; 2];
+    for (r, g) in all.iter().enumerate() {
+        let t = rank_tasks[r];
+        count[t] += 1;
+        for (a, b) in task[t].iter_mut().zip(g) {
+            *a += b;
+        }
+    }
+    for t in 0..2 {
+        if count[t] > 1 {
+            let k = 1.0 / count[t] as f32;
+            task[t].iter_mut().for_each(|v| *v *= k);
+        }
+    }
+    let mut out = vec![0.0f32; len];
+    let [gw, gr] = &mut task;
+    let st = surgery(gw, gr, mode, rng, &mut out);
+    stats.cos_before += st.cos_before;
+    stats.cos_after += st.cos_after;
+    stats.projected += usize::from(st.projected);
+    out
+}
+
+/// The mean of every rank's gradient (the shared critic).
+fn mean_of(all: Vec<Vec<f32>>) -> Vec<f32> {
+    let k = 1.0 / all.len() as f32;
+    let mut mean = vec![0.0f32; all[0].len()];
+    for g in &all {
+        for (a, b) in mean.iter_mut().zip(g) {
+            *a += k * b;
+        }
+    }
+    mean
+}
+
+/// One optimizer step through the exchange: every rank's flat gradient of `module` goes to
+/// rank 0, `combine` makes one of them, rank 0 steps `optim` and broadcasts the parameters,
+/// which every other rank loads. Returns the seconds spent.
+fn exchanged_step<M: Module>(
+    ex: &mut dyn Exchange,
+    optim: &mut ModuleOptimizer,
+    lr: f64,
+    module: M,
+    mut grads: GradientsParams,
+    combine: impl FnOnce(Vec<Vec<f32>>) -> Vec<f32>,
+) -> Result<(M, f64), String> {
+    let t0 = std::time::Instant::now();
+    let flat = flat_grads(&module, &grads);
+    let (module, mut params) = match ex.gather(&flat).map_err(|e| e.to_string())? {
+        Some(all) => {
+            set_flat_grads(&module, &mut grads, &combine(all))?;
+            let module = optim.step(lr, module, grads);
+            let p = flat_params(&module);
+            (module, p)
+        }
+        None => (module, vec![0.0f32; flat.len()]),
+    };
+    ex.broadcast(&mut params).map_err(|e| e.to_string())?;
+    let module = if ex.rank() == 0 {
+        module
+    } else {
+        set_flat_params(module, &params)?
+    };
+    Ok((module, t0.elapsed().as_secs_f64()))
 }
 
 impl ActorCritic for SharedAc {
@@ -293,18 +259,7 @@ impl ActorCritic for SharedAc {
         let (mean, _) = actor.forward(t2(&a, n, self.actor_dim, &dev));
         let mean = vals(mean);
         let values = vals(critics.forward(t2(&c, n, self.critic_dim, &dev)));
-        let ls = &self.rollout_log_std;
-        let mut actions = vec![0.0f32; n * self.action_dim];
-        let mut log_prob = vec![0.0f32; n];
-        for i in 0..n {
-            let mut lp = 0.0f32;
-            for k in 0..self.action_dim {
-                let z = box_muller(rng);
-                actions[i * self.action_dim + k] = mean[i * self.action_dim + k] + ls[k].exp() * z;
-                lp += -0.5 * z * z - ls[k] - gaussian::HALF_LN_2PI;
-            }
-            log_prob[i] = lp;
-        }
+        let (actions, log_prob) = sample_actions(&mean, &self.rollout_log_std, rng);
         ActOut {
             actions,
             mean,
@@ -336,48 +291,44 @@ impl ActorCritic for SharedAc {
         let critics = self.critics.take().expect("critics present");
 
         let (mean, _) = actor.forward(t2(&a, m, self.actor_dim, &dev)); // [M, A]
-        let log_std = actor.log_std();
-        let lp = gaussian::log_prob(
-            mean.clone(),
-            log_std.clone(),
-            t2(&mb.actions, m, self.action_dim, &dev),
-        );
-        let ratio = (lp - t1(&mb.old_log_prob, &dev)).exp();
-        let adv = t1(&mb.advantages, &dev);
-        let s1 = ratio.clone() * adv.clone();
-        let s2 = ratio.clamp(1.0 - cfg.clip, 1.0 + cfg.clip) * adv;
-        let surrogate = -s1.min_pair(s2).mean();
         let values = critics.forward(t2(&c, m, self.critic_dim, &dev)); // [M, G]
-        let returns = t2(&mb.returns, m, self.groups, &dev);
-        let old_v = t2(&mb.old_values, m, self.groups, &dev);
-        let err = (values.clone() - returns.clone()).square();
-        let per_group = if cfg.clipped_value_loss {
-            let clipped = old_v.clone() + (values - old_v).clamp(-cfg.clip, cfg.clip);
-            err.max_pair((clipped - returns).square()).mean_dim(0)
-        } else {
-            err.mean_dim(0)
-        };
-        let value_loss = per_group.clone().sum();
-        let entropy = gaussian::entropy(log_std.clone());
-        let loss = surrogate.clone() + value_loss.mul_scalar(cfg.value_coef)
-            - entropy.clone().mul_scalar(cfg.entropy_coef);
-        let kl = gaussian::kl(
-            t2(&mb.old_mean, m, self.action_dim, &dev),
-            t1(&self.rollout_log_std, &dev),
-            mean.detach(),
-            log_std.detach(),
-        )
-        .mean();
-
+        let (loss, stats) = ppo_loss(
+            mean,
+            actor.log_std(),
+            values,
+            mb,
+            cfg,
+            &self.rollout_log_std,
+        );
         let mut g = loss.backward();
         let g_actor = GradientsParams::from_module(&mut g, &actor);
         let g_critic = GradientsParams::from_module(&mut g, &critics);
         let (critics_before, actor_before) = (critics.clone(), actor.clone());
+        let ex = self.exchange.as_mut();
         let critics = match self.critic_mode {
-            CriticMode::Behavior => Ok(self.critic_optim.step(lr, critics, g_critic)),
-            CriticMode::Shared => self.exchange_critics(critics, g_critic, lr),
+            CriticMode::Behavior => Ok((self.critic_optim.step(lr, critics, g_critic), 0.0)),
+            CriticMode::Shared => {
+                exchanged_step(ex, &mut self.critic_optim, lr, critics, g_critic, mean_of)
+            }
         };
-        let actor = self.exchange_actor(actor, g_actor);
+        let (tasks, mode) = (&self.rank_tasks, self.surgery);
+        let (rng, st) = (&mut self.surgery_rng, &mut self.stats);
+        let actor = exchanged_step(
+            ex,
+            &mut self.actor_optim,
+            self.actor_learning_rate,
+            actor,
+            g_actor,
+            |all| combine_tasks(all, tasks, mode, rng, st),
+        );
+        let critics = critics.map(|(m, s)| {
+            self.stats.exchange_seconds += s;
+            m
+        });
+        let actor = actor.map(|(m, s)| {
+            self.stats.exchange_seconds += s;
+            m
+        });
         match (critics, actor) {
             (Ok(cr), Ok(ac)) => {
                 self.critics = Some(cr);
@@ -396,11 +347,6 @@ impl ActorCritic for SharedAc {
             }
         }
         self.stats.updates += 1;
-        UpdateStats {
-            surrogate_loss: f64::from(vals(surrogate)[0]),
-            value_loss: vals(per_group).into_iter().map(f64::from).collect(),
-            entropy: f64::from(vals(entropy)[0]),
-            kl: f64::from(vals(kl)[0]),
-        }
+        stats
     }
 }

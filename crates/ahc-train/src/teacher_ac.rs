@@ -13,15 +13,15 @@
 //! Actions are sampled in Rust from the run's seeded generator (not burn's), so a run is
 //! reproducible.
 
-use ahc_nn::{Critics, NetConfig, RunningNorm, TeacherActor, gaussian};
+use ahc_nn::{Critics, NetConfig, RunningNorm, TeacherActor};
 use ahc_rl::ppo::{ActOut, ActorCritic, Minibatch, PpoConfig, UpdateStats};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
-use rand::Rng;
 
-use crate::tensors::{t1, t2, vals};
+use crate::ppo_loss::{ppo_loss, sample_actions};
+use crate::tensors::{t2, vals};
 
 /// Actor and critics in one module, so one optimizer steps both.
 #[derive(Module, Debug)]
@@ -44,8 +44,6 @@ pub struct TeacherAc {
     history_dim: usize,
     actor_in: usize,
     critic_dim: usize,
-    action_dim: usize,
-    groups: usize,
     device: Device,
     /// log std at the start of the rollout (for the KL of the adaptive learning rate).
     rollout_log_std: Vec<f32>,
@@ -82,8 +80,6 @@ pub fn teacher(
         history_dim,
         actor_in,
         critic_dim,
-        action_dim,
-        groups,
         device,
         rollout_log_std,
         inference: None,
@@ -122,12 +118,6 @@ impl TeacherAc {
     }
 }
 
-fn box_muller(rng: &mut dyn rand::RngCore) -> f32 {
-    let u1: f64 = rng.random::<f64>().max(1e-12);
-    let u2: f64 = rng.random();
-    ((-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()) as f32
-}
-
 impl ActorCritic for TeacherAc {
     fn act(
         &mut self,
@@ -155,19 +145,7 @@ impl ActorCritic for TeacherAc {
         let m = self.inference.as_ref().expect("set above");
         let mean = vals(self.actor_forward(m, &a, n, &dev)); // [N, A]
         let values = vals(m.critics.forward(t2(&c, n, self.critic_dim, &dev))); // [N, G]
-        let log_std = &self.rollout_log_std;
-        let mut actions = vec![0.0f32; n * self.action_dim];
-        let mut log_prob = vec![0.0f32; n];
-        for i in 0..n {
-            let mut lp = 0.0f32;
-            for k in 0..self.action_dim {
-                let z = box_muller(rng);
-                actions[i * self.action_dim + k] =
-                    mean[i * self.action_dim + k] + log_std[k].exp() * z;
-                lp += -0.5 * z * z - log_std[k] - gaussian::HALF_LN_2PI;
-            }
-            log_prob[i] = lp;
-        }
+        let (actions, log_prob) = sample_actions(&mean, &self.rollout_log_std, rng);
         ActOut {
             actions,
             mean,
@@ -200,42 +178,18 @@ impl ActorCritic for TeacherAc {
         let model = self.model.take().expect("model present");
 
         let mean = self.actor_forward(&model, &a, m_rows, &dev); // [M, A]
-        let log_std = model.actor.log_std(); // [A]
-        let actions = t2(&mb.actions, m_rows, self.action_dim, &dev);
-        let lp = gaussian::log_prob(mean.clone(), log_std.clone(), actions); // [M]
-        let ratio = (lp - t1(&mb.old_log_prob, &dev)).exp(); // [M]
-        let adv = t1(&mb.advantages, &dev); // [M]
-        let s1 = ratio.clone() * adv.clone();
-        let s2 = ratio.clamp(1.0 - cfg.clip, 1.0 + cfg.clip) * adv;
-        let surrogate = -s1.min_pair(s2).mean(); // [1]
-
         let values = model.critics.forward(t2(&c, m_rows, self.critic_dim, &dev)); // [M, G]
-        let returns = t2(&mb.returns, m_rows, self.groups, &dev);
-        let old_v = t2(&mb.old_values, m_rows, self.groups, &dev);
-        let err = (values.clone() - returns.clone()).square(); // [M, G]
-        let per_group = if cfg.clipped_value_loss {
-            let clipped = old_v.clone() + (values - old_v).clamp(-cfg.clip, cfg.clip);
-            err.max_pair((clipped - returns).square()).mean_dim(0) // [1, G]
-        } else {
-            err.mean_dim(0)
-        };
-        let value_loss = per_group.clone().sum(); // [1]
-        let entropy = gaussian::entropy(log_std.clone()); // [1]
-        let loss = surrogate.clone() + value_loss.mul_scalar(cfg.value_coef)
-            - entropy.clone().mul_scalar(cfg.entropy_coef);
-
-        let old_ls = t1(&self.rollout_log_std, &dev);
-        let old_mean = t2(&mb.old_mean, m_rows, self.action_dim, &dev);
-        let kl = gaussian::kl(old_mean, old_ls, mean.detach(), log_std.detach()).mean();
-
+        let (loss, stats) = ppo_loss(
+            mean,
+            model.actor.log_std(),
+            values,
+            mb,
+            cfg,
+            &self.rollout_log_std,
+        );
         let grads = GradientsParams::from_grads(loss.backward(), &model);
         let model = self.optim.step(lr, model, grads);
         self.model = Some(model);
-        UpdateStats {
-            surrogate_loss: f64::from(vals(surrogate)[0]),
-            value_loss: vals(per_group).into_iter().map(f64::from).collect(),
-            entropy: f64::from(vals(entropy)[0]),
-            kl: f64::from(vals(kl)[0]),
-        }
+        stats
     }
 }

@@ -25,18 +25,7 @@ pub struct TeacherEval {
 
 impl EvalPolicy for TeacherEval {
     fn act(&mut self, x: &PolicyInput) -> Result<Vec<f32>, String> {
-        let (hd, d, p) = (
-            x.history.len() / x.n.max(1),
-            x.obs.len() / x.n.max(1),
-            x.privileged.len() / x.n.max(1),
-        );
-        self.row.clear();
-        for i in 0..x.n {
-            self.row.extend_from_slice(&x.history[i * hd..(i + 1) * hd]);
-            self.row.extend_from_slice(&x.obs[i * d..(i + 1) * d]);
-            self.row
-                .extend_from_slice(&x.privileged[i * p..(i + 1) * p]);
-        }
+        ahc_rl::teacher_env::write_actor_rows(x.history, x.obs, x.privileged, x.n, &mut self.row);
         Ok(self.teacher.mean(&self.row))
     }
     fn multi_behavior(&self) -> bool {

@@ -1,8 +1,7 @@
 //! `ahc finetune` end to end on tiny teachers and a tiny student: the workers as two threads
 //! and as two MPI ranks (`mpirun -np 2`) give the same shared-actor parameters after the same
 //! updates; the gradient cosine (the paper's Table 2) and per-task columns are logged; a
-//! killed run resumes from its newest checkpoint; then the student exports, evaluates and
-//! runs sim-to-sim.
+//! stopped run resumes from its newest checkpoint; then the fine-tuned student exports.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -74,10 +73,6 @@ fn finetune_args(from: &Path, out: &Path, iterations: u64) -> Vec<String> {
     .iter()
     .map(|s| s.to_string())
     .collect()
-}
-
-fn actor_bytes(run: &Path, it: u64) -> Vec<u8> {
-    std::fs::read(run.join(format!("checkpoints/ckpt_{it:08}/student.safetensors"))).unwrap()
 }
 
 #[test]
@@ -160,11 +155,16 @@ fn threads_and_mpi_agree_and_a_killed_run_resumes() {
         .map(|l| l.split(',').next().unwrap().parse().unwrap())
         .collect();
     assert_eq!(rows, [0, 1, 2]);
-    assert!(
-        r.join("checkpoints/ckpt_00000003/COMPLETE").exists() || actor_bytes(&r, 3).len() > 1000
-    );
+    // The resumed iteration left a complete checkpoint for the actor and both workers.
+    for d in ["", "workers/rank_0/", "workers/rank_1/"] {
+        assert!(
+            r.join(format!("{d}checkpoints/ckpt_00000003/COMPLETE"))
+                .exists(),
+            "{d}ckpt 3"
+        );
+    }
 
-    // Deployment path on the fine-tuned student: export, then a tiny evaluation.
+    // Deployment path on the fine-tuned student: export the bundle and the ONNX file.
     let b = root.join("bundle");
     let onnx = root.join("policy.onnx");
     ok(ahc()
