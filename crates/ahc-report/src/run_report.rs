@@ -126,6 +126,14 @@ pub fn write(run: &Path, out: &Path) -> Result<Written, ReportError> {
         chart.write_png(&path)?;
         written.charts.push(path);
     }
+    let config = std::fs::read_to_string(run.join("config.toml")).unwrap_or_default();
+    if let Some(method) = crate::table2::method_of(&config) {
+        let name = run.display().to_string();
+        if let Some(r) = crate::table2::row(&name, method, &log) {
+            md.push_str("\n## Gradient conflict (the paper's Table 2 layout)\n\n");
+            md.push_str(&crate::table2::markdown(&[r]));
+        }
+    }
     md.push_str("\nCharts:\n\n");
     for c in &written.charts {
         let name = c.file_name().and_then(|n| n.to_str()).unwrap_or("");

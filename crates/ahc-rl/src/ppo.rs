@@ -150,6 +150,9 @@ pub struct IterationStats {
     pub mean_reward: Vec<f64>,
     /// Seconds collecting (simulation + inference) and updating.
     pub collect_seconds: f64,
+    /// Of `collect_seconds`, the seconds inside `env.step` (physics, observations, rewards);
+    /// the rest is the policy's inference and the storage.
+    pub simulation_seconds: f64,
     pub update_seconds: f64,
 }
 
@@ -188,10 +191,13 @@ impl Ppo {
         let (n, g) = (env.num_envs(), env.group_names().len());
         self.storage.clear();
         let mut reward_sum = vec![0.0f64; g];
+        let mut simulation_seconds = 0.0;
         for _ in 0..self.cfg.steps_per_env {
             let (a_obs, c_obs) = (env.actor_obs().to_vec(), env.critic_obs().to_vec());
             let out = ac.act(&a_obs, &c_obs, rng);
+            let ts = std::time::Instant::now();
             env.step(&out.actions)?;
+            simulation_seconds += ts.elapsed().as_secs_f64();
             for (k, r) in env.rewards().iter().enumerate() {
                 reward_sum[k % g] += f64::from(*r);
             }
@@ -299,6 +305,7 @@ impl Ppo {
             .map(|r| r / (self.cfg.steps_per_env * n) as f64)
             .collect();
         stats.collect_seconds = collect_seconds;
+        stats.simulation_seconds = simulation_seconds;
         stats.update_seconds = t1.elapsed().as_secs_f64();
         Ok(stats)
     }

@@ -18,14 +18,22 @@ pub struct Metrics {
 }
 
 impl Metrics {
-    /// Opens (or continues, on resume) `dir/metrics.csv` and a new event file in `dir/tb`.
-    pub fn open(dir: &Path) -> Result<Self, RunError> {
+    /// Opens `dir/metrics.csv` for a run whose next iteration is `start` (0: a new run), and a
+    /// new event file in `dir/tb`. On resume, rows of iteration `start` and later (logged
+    /// after the newest checkpoint, before a kill) and a half-written last line are dropped
+    /// first, so every iteration appears once.
+    pub fn open(dir: &Path, start: u64) -> Result<Self, RunError> {
         let csv_path = dir.join("metrics.csv");
         let columns = match std::fs::read_to_string(&csv_path) {
-            Ok(text) => text
-                .lines()
-                .next()
-                .map(|h| h.split(',').map(str::to_string).collect()),
+            Ok(text) => {
+                let kept = rows_before(&text, start);
+                if kept.len() != text.len() {
+                    crate::atomic::replace(&csv_path, kept.as_bytes())?;
+                }
+                kept.lines()
+                    .next()
+                    .map(|h| h.split(',').map(str::to_string).collect())
+            }
             Err(_) => None,
         };
         let csv = std::fs::OpenOptions::new()
@@ -76,6 +84,26 @@ impl Metrics {
     }
 }
 
+/// The header and the complete rows of iterations before `start` of a metrics CSV's text.
+fn rows_before(text: &str, start: u64) -> String {
+    let mut out = String::new();
+    for (i, line) in text.split_inclusive('\n').enumerate() {
+        if !line.ends_with('\n') {
+            break; // half-written by a killed process
+        }
+        let keep = i == 0
+            || line
+                .split(',')
+                .next()
+                .and_then(|s| s.parse::<u64>().ok())
+                .is_some_and(|it| it < start);
+        if keep {
+            out.push_str(line);
+        }
+    }
+    out
+}
+
 /// Reads `metrics.csv` into columns (name -> values), for reports and tests.
 pub fn read_csv(path: &Path) -> Result<BTreeMap<String, Vec<f64>>, RunError> {
     let text = std::fs::read_to_string(path).map_err(|e| RunError::io(path, e))?;
@@ -108,14 +136,33 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("ahc-metrics-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let row = |a: f64, b: f64| BTreeMap::from([("a".to_string(), a), ("b".to_string(), b)]);
-        let mut m = Metrics::open(&dir).unwrap();
+        let mut m = Metrics::open(&dir, 0).unwrap();
         m.log(0, &row(1.0, 2.0)).unwrap();
         drop(m);
-        let mut m = Metrics::open(&dir).unwrap();
+        let mut m = Metrics::open(&dir, 1).unwrap();
         m.log(1, &row(3.0, 4.0)).unwrap();
         let cols = read_csv(&dir.join("metrics.csv")).unwrap();
         assert_eq!(cols["iteration"], vec![0.0, 1.0]);
         assert_eq!(cols["b"], vec![2.0, 4.0]);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn resume_drops_rows_past_the_checkpoint_and_a_torn_line() {
+        let dir = std::env::temp_dir().join(format!("ahc-metrics-torn-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("metrics.csv");
+        // Killed while writing iteration 3; the newest checkpoint is after iteration 1.
+        std::fs::write(&p, "iteration,a\n0,1\n1,2\n2,3\n3,4").unwrap();
+        let mut m = Metrics::open(&dir, 2).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&p).unwrap(),
+            "iteration,a\n0,1\n1,2\n"
+        );
+        m.log(2, &BTreeMap::from([("a".to_string(), 9.0)])).unwrap();
+        let cols = read_csv(&p).unwrap();
+        assert_eq!(cols["iteration"], vec![0.0, 1.0, 2.0]);
+        assert_eq!(cols["a"], vec![1.0, 2.0, 9.0]);
         std::fs::remove_dir_all(&dir).ok();
     }
 }

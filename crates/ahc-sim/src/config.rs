@@ -133,6 +133,9 @@ pub struct SimConfig {
     /// Integrate the PD damping implicitly (see `robot_sim.rs`): without it, Kd 4 on the light
     /// shoulder-yaw joint is unstable at dt 0.005 (Kd dt / I > 2), and the arms chatter.
     pub implicit_damping: bool,
+    /// Limit the PD torque to the motors' torque-speed envelope (see `pd.rs`): full torque at
+    /// rest, none in the direction of motion at the no-load speed, full braking torque.
+    pub torque_speed_limit: bool,
     /// Weld the pelvis to the world where it is built (legged_gym's `fix_base_link`): for tests
     /// and gain tuning. Static bodies are then not fused (the pelvis would fuse into the world).
     pub fixed_base: bool,
@@ -171,6 +174,7 @@ impl Default for SimConfig {
             standing_height: 0.76,
             armature: true,
             implicit_damping: true,
+            torque_speed_limit: true,
             fixed_base: false,
             divergence: DivergenceLimits::default(),
         }

@@ -1,7 +1,12 @@
 //! The PD law and the action decoding, shared by training, evaluation and deployment.
 //!
 //! `q_target = q_default + alpha * a` (paper eq. 2) and `tau = Kp (q_target - q) - Kd qd`
-//! (paper eq. 3, with `q` where the paper prints `q_default`), clamped at the motor's effort limit.
+//! (paper eq. 3, with `q` where the paper prints `q_default`), clamped at the motor's effort
+//! limit and, when velocity limits are set, inside the DC motor's torque-speed envelope: a
+//! motor turning at `qd` drives with at most `effort (1 - |qd| / v_max)` in its direction of
+//! motion and brakes with up to `effort` against it (Isaac Lab's `DCMotor` with the
+//! saturation torque equal to the peak). Without the envelope an ideal motor gives peak torque
+//! at any speed, unbounded power, and a recovery policy learns to launch itself metres high.
 //! The simulator evaluates it every physics substep.
 
 use crate::robot::NUM_JOINTS;
@@ -19,6 +24,8 @@ pub struct PdController {
     pub strength: [f64; NUM_JOINTS],
     /// Torque added before clamping [N m] (actuation offset randomization; 0 = nominal).
     pub offset: [f64; NUM_JOINTS],
+    /// No-load speed of the torque-speed envelope [rad/s] (infinite: no envelope).
+    pub velocity: [f64; NUM_JOINTS],
 }
 
 impl PdController {
@@ -29,14 +36,26 @@ impl PdController {
             effort,
             strength: [1.0; NUM_JOINTS],
             offset: [0.0; NUM_JOINTS],
+            velocity: [f64::INFINITY; NUM_JOINTS],
         }
+    }
+
+    /// The same controller inside the torque-speed envelope of motors with these no-load
+    /// speeds [rad/s].
+    pub fn with_velocity_limits(mut self, velocity: [f64; NUM_JOINTS]) -> Self {
+        self.velocity = velocity;
+        self
     }
 
     /// Torque [N m] of joint `i` at position `q` [rad] and speed `qd` [rad/s] toward `target`.
     #[inline]
     pub fn torque(&self, i: usize, target: f64, q: f64, qd: f64) -> f64 {
         let tau = self.strength[i] * (self.kp[i] * (target - q) - self.kd[i] * qd) + self.offset[i];
-        tau.clamp(-self.effort[i], self.effort[i])
+        let (e, s) = (self.effort[i], qd / self.velocity[i]);
+        tau.clamp(
+            (e * (-1.0 - s)).clamp(-e, 0.0),
+            (e * (1.0 - s)).clamp(0.0, e),
+        )
     }
 }
 
@@ -69,6 +88,23 @@ mod tests {
         pd.strength[0] = 0.8;
         pd.offset[0] = 0.05;
         assert!((pd.torque(0, 0.2, 0.1, 0.5) - 10.45).abs() < 1e-12);
+    }
+
+    #[test]
+    fn torque_speed_envelope() {
+        let pd = PdController::new([150.0; NUM_JOINTS], [0.0; NUM_JOINTS], [88.0; NUM_JOINTS])
+            .with_velocity_limits([32.0; NUM_JOINTS]);
+        // At rest: the plain clamp.
+        assert_eq!(pd.torque(0, 1.0, 0.0, 0.0), 88.0);
+        // Turning forward at 16 rad/s (half the no-load speed): drives with at most 44 N m ...
+        assert!((pd.torque(0, 1.0, 0.0, 16.0) - 44.0).abs() < 1e-12);
+        // ... brakes with the full 88 N m.
+        assert_eq!(pd.torque(0, -1.0, 0.0, 16.0), -88.0);
+        // At and past the no-load speed: no driving torque; backwards the same by symmetry.
+        assert_eq!(pd.torque(0, 1.0, 0.0, 40.0), 0.0);
+        assert!((pd.torque(0, -1.0, 0.0, -24.0) + 22.0).abs() < 1e-12);
+        // Small torques inside the envelope are untouched: 150 * 0.1 = 15 N m at 16 rad/s.
+        assert!((pd.torque(0, 0.1, 0.0, 16.0) - 15.0).abs() < 1e-12);
     }
 
     #[test]

@@ -202,6 +202,11 @@ pub fn effort_limits() -> [f64; NUM_JOINTS] {
     std::array::from_fn(|i| JOINTS[i].motor.effort)
 }
 
+/// Motor no-load speeds [rad/s] in paper order.
+pub fn velocity_limits() -> [f64; NUM_JOINTS] {
+    std::array::from_fn(|i| JOINTS[i].motor.velocity)
+}
+
 /// Maps a vector in paper order into the robot's 29-motor order; locked motors get `fill`.
 pub fn to_motor_order<T: Copy>(paper: &[T; NUM_JOINTS], fill: T) -> [T; NUM_MOTORS] {
     let mut motors = [fill; NUM_MOTORS];

@@ -66,7 +66,14 @@ impl RobotSim {
             model_damping,
             data: MjData::new(g1.model.clone()),
             layout: g1.layout.clone(),
-            pd: PdController::new(kp, kd, robot::effort_limits()),
+            pd: {
+                let pd = PdController::new(kp, kd, robot::effort_limits());
+                if cfg.torque_speed_limit {
+                    pd.with_velocity_limits(robot::velocity_limits())
+                } else {
+                    pd
+                }
+            },
             default_q,
             action_scale: cfg.action_scale,
             decimation: cfg.decimation,

@@ -125,7 +125,7 @@ pub fn distill(
         load_student(&mut student, &dir)?;
         eprintln!("resuming {} at iteration {start}", run.path.display());
     }
-    let mut metrics = Metrics::open(&run.path).map_err(|e| e.to_string())?;
+    let mut metrics = Metrics::open(&run.path, start).map_err(|e| e.to_string())?;
     let progress = Progress::new("distill", start, cfg.iterations);
     let mut summary = DistillSummary {
         iterations_done: start,

@@ -252,7 +252,14 @@ fn worker(
         seed: cfg.seed,
     });
     let worker_dir = out.join("workers").join(format!("rank_{rank}"));
-    let worker_ckpts = Checkpoints::new(&worker_dir, cfg.keep_checkpoints);
+    // One more worker checkpoint than actor checkpoints: a kill between a worker's save of
+    // iteration N+1 and the actor's leaves the worker's N, where the resume starts.
+    let worker_keep = if cfg.keep_checkpoints == 0 {
+        0
+    } else {
+        cfg.keep_checkpoints + 1
+    };
+    let worker_ckpts = Checkpoints::new(&worker_dir, worker_keep);
     let actor_ckpts = Checkpoints::new(out, cfg.keep_checkpoints);
     if start > 0 {
         if rank == 0 {
@@ -268,7 +275,7 @@ fn worker(
 
     let mut ppo = Ppo::new(ppo_cfg, &env);
     let mut metrics = if rank == 0 {
-        Some(Metrics::open(out).map_err(|e| e.to_string())?)
+        Some(Metrics::open(out, start).map_err(|e| e.to_string())?)
     } else {
         None
     };
@@ -323,6 +330,14 @@ fn worker(
         row.insert(format!("{t}/amp/d_policy"), amp_st.d_policy);
         row.insert(format!("{t}/ppo/kl"), st.kl);
         row.insert(format!("{t}/perf/collect_seconds"), st.collect_seconds);
+        row.insert(
+            format!("{t}/perf/simulation_seconds"),
+            st.simulation_seconds,
+        );
+        row.insert(
+            format!("{t}/perf/inference_seconds"),
+            st.collect_seconds - st.simulation_seconds,
+        );
         row.insert(format!("{t}/perf/update_seconds"), st.update_seconds);
         let steps = (cfg.envs_per_task * cfg.ppo.steps_per_env) as f64;
         row.insert(

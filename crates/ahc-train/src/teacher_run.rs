@@ -91,6 +91,15 @@ impl TrainConfig {
             },
             Preset::Cpu => {
                 env.obs_noise.enabled = true;
+                let mut net = NetConfig::cpu();
+                if task == TaskKind::Walk {
+                    // rsl_rl's initial std 1.0 makes the paper's smoothness penalties (action
+                    // rate and smoothness, joint acceleration, torque limits) about 30 times
+                    // the tracking reward, so the clipped walk reward is 0 on nearly every
+                    // step and 64 envs learn nothing. Measured, 4 min on 2 cores: std 1.0 ->
+                    // episodes of 43 steps, tracking 0.57; std 0.3 -> 63 steps, tracking 0.90.
+                    net.init_std = 0.3;
+                }
                 Self {
                     amp,
                     preset: "cpu".into(),
@@ -102,7 +111,7 @@ impl TrainConfig {
                     threads: 0,
                     env,
                     ppo,
-                    net: NetConfig::cpu(),
+                    net,
                 }
             }
         }
@@ -227,7 +236,7 @@ pub fn train_until(
         );
     }
     let mut ppo = Ppo::new(cfg.ppo.clone(), &env);
-    let mut metrics = Metrics::open(&run.path).map_err(|e| e.to_string())?;
+    let mut metrics = Metrics::open(&run.path, start).map_err(|e| e.to_string())?;
     let progress = Progress::new(
         &format!("train {:?}", cfg.env.task).to_lowercase(),
         start,
@@ -293,6 +302,11 @@ pub fn train_until(
         let steps = (cfg.num_envs * cfg.ppo.steps_per_env) as f64;
         row.insert("perf/steps_per_second".into(), steps / wall);
         row.insert("perf/collect_seconds".into(), st.collect_seconds);
+        row.insert("perf/simulation_seconds".into(), st.simulation_seconds);
+        row.insert(
+            "perf/inference_seconds".into(),
+            st.collect_seconds - st.simulation_seconds,
+        );
         row.insert("perf/update_seconds".into(), st.update_seconds);
         metrics.log(it, &row).map_err(|e| e.to_string())?;
         if summary.first_reward.is_empty() {

@@ -44,6 +44,10 @@ enum Command {
     Sim2sim(cmd::sim2sim::Args),
     /// Run the exported policy on a Unitree G1 over DDS (state machine, watchdog, damping).
     Deploy(cmd::deploy::Args),
+    /// Teachers -> distillation -> fine-tuning in one run tree, each stage resumable.
+    Pipeline(cmd::pipeline::Args),
+    /// One evaluation trial of a policy rendered to MP4/GIF, with hip/knee joint accelerations.
+    Play(cmd::play::Args),
     /// Reference clips for AMP: generate the built-in library, check and plot a clip.
     Motion(cmd::motion::Args),
     /// PNG charts and a Markdown summary of a run's metrics (returns, value losses, ...).
@@ -72,6 +76,8 @@ fn main() {
         Command::Sim2sim(a) => cmd::sim2sim::run(a),
         Command::Deploy(a) => cmd::deploy::run(a),
         Command::Report(a) => cmd::report::run(a),
+        Command::Pipeline(a) => cmd::pipeline::run(a),
+        Command::Play(a) => cmd::play::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -29,6 +29,8 @@ enum What {
     Env(EnvArgs),
     /// Train a teacher on the cpu preset for a wall-clock budget; print where its curve starts and ends.
     Learn(LearnArgs),
+    /// Fine-tuning steps/s and time split, task workers as threads and as 2 MPI ranks.
+    Finetune(super::bench_finetune::FinetuneBenchArgs),
 }
 
 #[derive(clap::Args)]
@@ -297,6 +299,7 @@ pub fn run(args: Args) -> Result<()> {
         What::Sim(a) => bench_sim(a),
         What::Env(a) => bench_env(a),
         What::Learn(a) => bench_learn(a),
+        What::Finetune(a) => super::bench_finetune::bench_finetune(a),
     }
 }
 

@@ -9,13 +9,10 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use ahc_env::TaskKind;
 use ahc_eval::{EvalConfig, compare_markdown};
-use ahc_train::distill::distill;
-use ahc_train::distill_config::DistillConfig;
-use ahc_train::finetune::finetune;
-use ahc_train::finetune_config::FinetuneConfig;
-use ahc_train::teacher_run::{Preset, TrainConfig, apply_overrides, train_until};
+use ahc_train::teacher_run::Preset;
+
+use super::pipeline::{Plan, Tree, run_plan};
 use anyhow::{Result, anyhow};
 
 #[derive(clap::Args)]
@@ -34,12 +31,9 @@ pub struct Args {
     eval_envs: usize,
 }
 
-fn stage(name: &str, minutes: f64) {
-    eprintln!("\n== ahc demo: {name} ({minutes:.1} min) ==");
-}
-
+/// Charts, summary and (for policies that get up) the joint-acceleration trial of a stage.
 fn report(run: &Path) -> Result<()> {
-    ahc_report::run_report::write(run, &run.join("report"))?;
+    super::report::write_report(run, &run.join("report"), true)?;
     Ok(())
 }
 
@@ -54,68 +48,67 @@ pub fn run(a: Args) -> Result<()> {
         std::fs::remove_dir_all(&a.out).map_err(|e| anyhow!("{}: {e}", a.out.display()))?;
     }
     let t0 = std::time::Instant::now();
-    let cmd: Vec<String> = std::env::args().collect();
-    let budget = |share: f64| a.minutes * share * 60.0;
-    let small = |task| -> Result<TrainConfig> {
-        // Smaller batches than the cpu preset so even a 2-minute demo gets several iterations.
-        apply_overrides(
-            &TrainConfig::preset(task, Preset::Cpu),
-            &["iterations=100000".into(), "checkpoint_every=5".into()],
-        )
-        .map_err(|e| anyhow!(e))
+    // Large iteration counts: the wall-clock budgets end the stages (30 / 30 / 15 / 15 %).
+    // Checkpoints every 5 iterations and 32 envs per fine-tuning task so that even a 2-minute
+    // demo gets several iterations of every stage.
+    let long = |extra: &[&str]| -> Vec<String> {
+        ["iterations=100000", "checkpoint_every=5"]
+            .iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect()
     };
-    let (walk, recover) = (a.out.join("teacher-walk"), a.out.join("teacher-recover"));
-    stage("walking teacher", a.minutes * 0.3);
-    train_until(
-        small(TaskKind::Walk)?,
-        &walk,
-        false,
-        cmd.clone(),
-        Some(budget(0.3)),
-    )
-    .map_err(|e| anyhow!(e))?;
-    report(&walk)?;
-    stage("recovery teacher", a.minutes * 0.3);
-    train_until(
-        small(TaskKind::Recover)?,
-        &recover,
-        false,
-        cmd.clone(),
-        Some(budget(0.3)),
-    )
-    .map_err(|e| anyhow!(e))?;
-    report(&recover)?;
-
-    stage("distillation", a.minutes * 0.15);
-    let student = a.out.join("student");
-    let mut d = DistillConfig::preset(Preset::Cpu, &walk, &recover).map_err(|e| anyhow!(e))?;
-    d.iterations = 100_000;
-    d.checkpoint_every = 5;
-    distill(d, &student, false, cmd.clone(), Some(budget(0.15))).map_err(|e| anyhow!(e))?;
-    report(&student)?;
-
-    stage("fine-tuning", a.minutes * 0.15);
-    let ahc_run = a.out.join("ahc");
-    let mut f = FinetuneConfig::preset(Preset::Cpu, &student).map_err(|e| anyhow!(e))?;
-    f.iterations = 100_000;
-    f.checkpoint_every = 5;
-    f.envs_per_task = 32;
-    finetune(f, &ahc_run, false, cmd, Some(budget(0.15))).map_err(|e| anyhow!(e))?;
-    report(&ahc_run)?;
+    let plan = Plan {
+        root: a.out.clone(),
+        preset: Preset::Cpu,
+        sets: [long(&[]), long(&[]), long(&[]), long(&["envs_per_task=32"])],
+        budgets: [0.3, 0.3, 0.15, 0.15].map(|s| Some(a.minutes * s * 60.0)),
+        command: std::env::args().collect(),
+    };
+    let (tree, _) = run_plan(&plan)?;
+    let Tree {
+        walk,
+        recover,
+        student,
+        ahc: ahc_run,
+    } = &tree;
+    for r in [walk, recover, student, ahc_run] {
+        report(r)?;
+    }
     let train_minutes = t0.elapsed().as_secs_f64() / 60.0;
 
-    stage("evaluation (Table 1 protocol, few envs)", 0.0);
+    eprintln!(
+        "\n== ahc demo: evaluation (Table 1 protocol, {} envs per patch) ==",
+        a.eval_envs
+    );
     let cfg = EvalConfig {
         envs_per_patch: a.eval_envs,
         ..EvalConfig::default()
     };
     let mut reports = Vec::new();
-    for r in [&walk, &recover, &student, &ahc_run] {
+    for r in [walk, recover, student, ahc_run] {
         reports.push(super::eval::evaluate(r, &cfg)?);
     }
     let table = compare_markdown(&reports);
+
+    eprintln!("\n== ahc demo: video and joint accelerations of the fine-tuned policy ==");
+    let video = a.out.join("ahc-recovery.mp4");
+    let (mut policy, _) = super::play::load_player(ahc_run)?;
+    let played = super::play::play(
+        policy.as_mut(),
+        &super::play::PlayOptions {
+            task: ahc_terrain::EvalTask::Recovery,
+            kind: ahc_terrain::TerrainKind::Flat,
+            seconds: 8.0,
+            seed: 0,
+            video: Some(&video),
+            size: (320, 240),
+            fps: 25.0,
+        },
+    )?;
+
     let bundle = a.out.join("bundle");
-    let (spec, env) = ahc_train::export::load_student_spec(&ahc_run).map_err(|e| anyhow!(e))?;
+    let (spec, env) = ahc_train::export::load_student_spec(ahc_run).map_err(|e| anyhow!(e))?;
     ahc_deploy::export_bundle(spec, &env, &bundle).map_err(|e| anyhow!("{e}"))?;
 
     let mut md = String::new();
@@ -132,7 +125,15 @@ pub fn run(a: Args) -> Result<()> {
     );
     let _ = writeln!(
         md,
-        "## What this budget can and cannot reach\n\nThe paper trains each stage for about 1e9 environment steps on a GPU. This demo gives each stage minutes of 2 CPU cores, about 1e5-1e6 steps: the teachers only begin to learn (the recovery teacher lifts its torso, the walking teacher survives a little longer), so the student and the fine-tuned policy inherit teachers that neither stand up nor walk. The numbers above show that every stage runs end to end and is measured the way the paper measures it; they are not the paper's results.\n\nTo run the paper's budget: `ahc train --task walk --preset paper`, `ahc train --task recover --preset paper`, `ahc distill --walk RUN --recover RUN --preset paper`, `ahc finetune --from RUN --preset paper` (4096 envs per task; a GPU or many cores), then `ahc eval --policy RUN --compare ...`.\n"
+        "## What this budget can and cannot reach\n\nThe paper trains each stage for about 1e9 environment steps on a GPU. This demo gives each stage minutes of 2 CPU cores, about 1e5-1e6 steps: the teachers only begin to learn (the recovery teacher lifts its torso, the walking teacher survives a little longer), so the student and the fine-tuned policy inherit teachers that neither stand up nor walk. The numbers above show that every stage runs end to end and is measured the way the paper measures it; they are not the paper's results.\n\nTo run the paper's budget: `ahc pipeline --preset paper --out runs/paper` (the same four stages with the paper's sizes, 4096 envs per task and its iteration counts; resumable: run it again after an interruption; a GPU or many cores), then `ahc eval --policy runs/paper/ahc --compare runs/paper/student runs/paper/teacher-walk runs/paper/teacher-recover`.\n"
+    );
+    let _ = writeln!(
+        md,
+        "## The fine-tuned policy, getting up on the plane\n\nVideo: [`ahc-recovery.mp4`](ahc-recovery.mp4) ({} frames, {:.1} s, trial: {}). Hip and knee joint accelerations over the same trial (the paper's joint-acceleration figure; data in `ahc/report/joint_acceleration.csv`):\n\n![joint accelerations](ahc/report/joint_acceleration.png)\n\nMake more with `ahc play --policy {} --terrain hurdle --task locomotion --video walk.mp4`.\n",
+        played.frames,
+        played.seconds,
+        played.outcome,
+        ahc_run.display()
     );
     let _ = writeln!(md, "## Stages\n");
     for (name, r) in [

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod bench_finetune;
 pub mod demo;
 pub mod deploy;
 pub mod distill;
@@ -8,6 +9,8 @@ pub mod eval;
 pub mod export;
 pub mod finetune;
 pub mod motion;
+pub mod pipeline;
+pub mod play;
 pub mod report;
 pub mod robot;
 pub mod rollout;

@@ -1,0 +1,204 @@
+//! `ahc bench finetune`: fine-tuning throughput with the two task workers (walk, recover) as
+//! threads of this process and as 2 MPI ranks (`mpirun -np 2 ahc finetune ...`), in one run,
+//! from the same distilled student and config.
+//!
+//! Prints env steps/s over both tasks and the time split of an iteration per worker:
+//! simulation (`env.step`: physics, observations, rewards, AMP style reward), inference (the
+//! policy and critics acting, the rollout storage), update (PPO epochs including the gradient
+//! exchange) and, of it, the exchange (gather to the main worker, PCGrad, broadcast). Means over
+//! the iterations after the first (warm-up). Without `--from` it first makes a throwaway
+//! student (teachers and distillation of one iteration each); its quality does not matter for
+//! throughput.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use ahc_train::finetune::finetune;
+use ahc_train::finetune_config::FinetuneConfig;
+use ahc_train::teacher_run::{Preset, apply_overrides};
+use anyhow::{Result, anyhow};
+
+use super::pipeline::{Plan, run_stages};
+
+#[derive(clap::Args)]
+pub struct FinetuneBenchArgs {
+    /// A distillation run to start from (default: a throwaway one made first).
+    #[arg(long)]
+    from: Option<PathBuf>,
+    /// Iterations per mode (the first is not counted).
+    #[arg(long, default_value_t = 4)]
+    iterations: u64,
+    /// Envs per task worker.
+    #[arg(long, default_value_t = 32)]
+    envs_per_task: usize,
+    /// Output folder (replaced).
+    #[arg(long, default_value = "runs/bench-finetune")]
+    out: PathBuf,
+}
+
+/// Per-iteration means of one mode.
+struct Split {
+    steps_per_second: f64,
+    iteration: f64,
+    exchange: f64,
+    /// (task, simulation, inference, update) [s].
+    tasks: Vec<(&'static str, f64, f64, f64)>,
+}
+
+fn mean_after_first(cols: &BTreeMap<String, Vec<f64>>, key: &str) -> Result<f64> {
+    let v = cols
+        .get(key)
+        .ok_or_else(|| anyhow!("metrics.csv has no column {key}"))?;
+    let skip = usize::from(v.len() > 1);
+    let xs: Vec<f64> = v[skip..]
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .collect();
+    if xs.is_empty() {
+        return Err(anyhow!("{key}: no finite values"));
+    }
+    Ok(xs.iter().sum::<f64>() / xs.len() as f64)
+}
+
+fn split(run: &Path, steps_per_iteration: f64) -> Result<Split> {
+    let cols = ahc_run::metrics::read_csv(&run.join("metrics.csv"))?;
+    let iteration = mean_after_first(&cols, "perf/iteration_seconds")?;
+    let mut tasks = Vec::new();
+    for t in ["walk", "recover"] {
+        tasks.push((
+            t,
+            mean_after_first(&cols, &format!("{t}/perf/simulation_seconds"))?,
+            mean_after_first(&cols, &format!("{t}/perf/inference_seconds"))?,
+            mean_after_first(&cols, &format!("{t}/perf/update_seconds"))?,
+        ));
+    }
+    Ok(Split {
+        steps_per_second: steps_per_iteration / iteration,
+        iteration,
+        exchange: mean_after_first(&cols, "perf/exchange_seconds")?,
+        tasks,
+    })
+}
+
+fn mpirun_available() -> bool {
+    Command::new("mpirun")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
+    if a.iterations < 2 {
+        return Err(anyhow!(
+            "--iterations {}: needs at least 2 (the first is warm-up)",
+            a.iterations
+        ));
+    }
+    if a.out.exists() {
+        std::fs::remove_dir_all(&a.out).map_err(|e| anyhow!("{}: {e}", a.out.display()))?;
+    }
+    let from = match &a.from {
+        Some(f) => f.clone(),
+        None => {
+            eprintln!("making a throwaway student (one iteration per stage) ...");
+            let one = |extra: &str| vec!["iterations=1".to_string(), extra.to_string()];
+            let plan = Plan {
+                root: a.out.join("setup"),
+                preset: Preset::Cpu,
+                sets: [
+                    one("num_envs=16"),
+                    one("num_envs=16"),
+                    one("envs_per_behavior=8"),
+                    Vec::new(),
+                ],
+                budgets: [None; 4],
+                command: std::env::args().collect(),
+            };
+            // Teachers and distillation only: the fine-tuning stage is the benchmark's.
+            let (tree, _) = run_stages(&plan, 3)?;
+            tree.student
+        }
+    };
+    let sets = vec![
+        format!("iterations={}", a.iterations),
+        format!("envs_per_task={}", a.envs_per_task),
+        "checkpoint_every=1000000".to_string(),
+    ];
+    let cfg = apply_overrides(
+        &FinetuneConfig::preset(Preset::Cpu, &from).map_err(|e| anyhow!(e))?,
+        &sets,
+    )
+    .map_err(|e| anyhow!(e))?;
+    let steps = (2 * cfg.envs_per_task * cfg.ppo.steps_per_env) as f64;
+
+    eprintln!("\n== threads: 2 task workers in this process ==");
+    let threads = a.out.join("threads");
+    finetune(
+        cfg.clone(),
+        &threads,
+        false,
+        std::env::args().collect(),
+        None,
+    )
+    .map_err(|e| anyhow!(e))?;
+    let mut rows = vec![("threads", split(&threads, steps)?)];
+
+    let mpi = a.out.join("mpi");
+    if mpirun_available() {
+        eprintln!("\n== MPI: 2 ranks (mpirun -np 2 ahc finetune) ==");
+        let exe = std::env::current_exe()?;
+        let mut c = Command::new("mpirun");
+        c.args(["--allow-run-as-root", "--oversubscribe", "-np", "2"])
+            .arg(exe)
+            .arg("finetune")
+            .arg("--from")
+            .arg(&from)
+            .arg("--out")
+            .arg(&mpi);
+        for s in &sets {
+            c.arg("--set").arg(s);
+        }
+        let status = c.status().map_err(|e| anyhow!("mpirun: {e}"))?;
+        if !status.success() {
+            return Err(anyhow!("mpirun -np 2 ahc finetune failed: {status}"));
+        }
+        rows.push(("2 MPI ranks", split(&mpi, steps)?));
+    } else {
+        eprintln!("mpirun not found: MPI row skipped (scripts/setup-mpi.sh installs OpenMPI)");
+    }
+
+    println!(
+        "\nahc bench finetune: {} envs per task x {} steps, {} iterations (first not counted), {} cores",
+        cfg.envs_per_task,
+        cfg.ppo.steps_per_env,
+        a.iterations,
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+    println!(
+        "| workers | env steps/s | iteration [s] | task | simulation [s] | inference [s] | update [s] | of it exchange [s] |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for (name, s) in &rows {
+        for (k, (task, sim, inf, upd)) in s.tasks.iter().enumerate() {
+            if k == 0 {
+                println!(
+                    "| {name} | {:.0} | {:.2} | {task} | {sim:.2} | {inf:.2} | {upd:.2} | {:.3} |",
+                    s.steps_per_second, s.iteration, s.exchange
+                );
+            } else {
+                println!("| | | | {task} | {sim:.2} | {inf:.2} | {upd:.2} | |");
+            }
+        }
+    }
+    if let [(_, t), (_, m)] = rows.as_slice() {
+        println!(
+            "MPI / threads: {:.2}x env steps/s, {:.2}x exchange time",
+            m.steps_per_second / t.steps_per_second,
+            m.exchange / t.exchange.max(1e-9)
+        );
+    }
+    println!("runs: {}", a.out.display());
+    Ok(())
+}

@@ -1,0 +1,287 @@
+//! `ahc play --policy RUN [--terrain plane|slope|hurdle|discrete] [--task locomotion|recovery]
+//! [--video out.mp4|out.gif] [--accel out.png]`: one trial of the paper's Table 1 protocol with
+//! a trained policy (1 env on one 8 m x 8 m evaluation patch), rendered headless through
+//! MuJoCo's offscreen renderer (EGL) into an MP4 or GIF, and the hip and knee joint
+//! accelerations over the trial (the paper's joint-acceleration figure) as PNG plus CSV.
+//!
+//! The default task follows the policy: a walking teacher walks, a recovery teacher gets up, a
+//! student (distilled or fine-tuned) does recovery (it stands up, then holds the stand; give
+//! `--task locomotion` for walking). The trial ends as the protocol decides it (success or
+//! failure) or after `--seconds`.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use ahc_eval::{EvalConfig, EvalPolicy, PatchRun};
+use ahc_render::{Camera, Renderer, VideoWriter};
+use ahc_report::{Chart, Series};
+use ahc_terrain::{EvalTask, TerrainKind};
+use anyhow::{Result, anyhow};
+
+use crate::policy::{Loaded, load};
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum PatchArg {
+    Plane,
+    Slope,
+    Hurdle,
+    Discrete,
+}
+
+impl From<PatchArg> for TerrainKind {
+    fn from(p: PatchArg) -> Self {
+        match p {
+            PatchArg::Plane => TerrainKind::Flat,
+            PatchArg::Slope => TerrainKind::Slope,
+            PatchArg::Hurdle => TerrainKind::Hurdle,
+            PatchArg::Discrete => TerrainKind::Discrete,
+        }
+    }
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum TaskArg {
+    Locomotion,
+    Recovery,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A run directory (teacher, distillation or fine-tuning).
+    #[arg(long)]
+    policy: PathBuf,
+    /// The evaluation patch.
+    #[arg(long, value_enum, default_value = "plane")]
+    terrain: PatchArg,
+    /// The trial (default: the teacher's own task; recovery for a student).
+    #[arg(long, value_enum)]
+    task: Option<TaskArg>,
+    /// Video file (.mp4 through ffmpeg, or .gif).
+    #[arg(long)]
+    video: Option<PathBuf>,
+    /// Hip and knee joint accelerations over the trial: a PNG (and a CSV beside it).
+    #[arg(long)]
+    accel: Option<PathBuf>,
+    /// Stop after this many simulated seconds even if the trial is undecided.
+    #[arg(long, default_value_t = 20.0)]
+    seconds: f64,
+    /// Video frame size [px].
+    #[arg(long, default_value_t = 320)]
+    width: u32,
+    #[arg(long, default_value_t = 240)]
+    height: u32,
+    /// Video frame rate (rounded to a whole number of policy steps per frame).
+    #[arg(long, default_value_t = 25.0)]
+    fps: f64,
+    /// Seed of the trial's randomization and command.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+/// What to record of a trial.
+pub struct PlayOptions<'a> {
+    pub task: EvalTask,
+    pub kind: TerrainKind,
+    pub seconds: f64,
+    pub seed: u64,
+    pub video: Option<&'a Path>,
+    pub size: (u32, u32),
+    pub fps: f64,
+}
+
+/// The four joints of the paper's figure, paper order indices (ahc_sim::robot::JOINTS).
+const TRACED: [(usize, &str); 4] = [
+    (0, "left_hip_pitch"),
+    (6, "right_hip_pitch"),
+    (3, "left_knee"),
+    (9, "right_knee"),
+];
+
+/// What a trial's trace records per policy step.
+#[derive(Clone, Debug)]
+pub struct TraceRow {
+    /// Simulated time [s].
+    pub time: f64,
+    /// The [`TRACED`] joints' accelerations [rad/s^2].
+    pub qacc: [f64; 4],
+    /// Head height above the ground [m].
+    pub head_height: f64,
+    /// Base (pelvis) height above the world origin [m] and vertical velocity [m/s].
+    pub base_z: f64,
+    pub base_vz: f64,
+    /// Largest joint torque magnitude [N m].
+    pub max_torque: f64,
+    /// Deepest contact penetration [m] (0 when no contact penetrates).
+    pub penetration: f64,
+}
+
+/// One played trial.
+pub struct Played {
+    /// "success", "fell", ... or "undecided" when `seconds` ran out first.
+    pub outcome: String,
+    /// Simulated seconds played.
+    pub seconds: f64,
+    /// One row per policy step.
+    pub trace: Vec<TraceRow>,
+    pub video: Option<PathBuf>,
+    pub frames: usize,
+}
+
+/// Plays one trial of `policy`.
+pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
+    if !(o.seconds.is_finite() && o.seconds > 0.0) {
+        return Err(anyhow!("--seconds {}: must be positive", o.seconds));
+    }
+    let cfg = EvalConfig {
+        envs_per_patch: 1,
+        threads: 1,
+        seed: o.seed,
+        ..EvalConfig::default()
+    };
+    let mut run =
+        PatchRun::new(&cfg, o.task, o.kind, policy.multi_behavior()).map_err(|e| anyhow!("{e}"))?;
+    let dt = run.env().config().sim.policy_dt();
+    let mut video = match o.video {
+        None => None,
+        Some(path) => {
+            if !(o.fps.is_finite() && o.fps > 0.0) {
+                return Err(anyhow!("--fps {}: must be positive", o.fps));
+            }
+            let every = (1.0 / (o.fps * dt)).round().max(1.0) as u64;
+            let model = run.env().slots()[0].sim.model();
+            let renderer =
+                Renderer::new(model, o.size.0, o.size.1).map_err(|e| anyhow!("renderer: {e}"))?;
+            let camera = Camera::tracking_named(model, ahc_sim::robot::names::PELVIS)
+                .map_err(|e| anyhow!("camera: {e}"))?;
+            let writer = VideoWriter::create(path, 1.0 / (every as f64 * dt))
+                .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+            Some((renderer, camera, writer, every))
+        }
+    };
+    let mut trace = Vec::new();
+    let max_steps = (o.seconds / dt).round().max(1.0) as u64;
+    while run.remaining() > 0 && run.env().steps() < max_steps {
+        if let Some((r, cam, w, every)) = video.as_mut()
+            && run.env().steps().is_multiple_of(*every)
+        {
+            let frame = r
+                .render(run.env().slots()[0].sim.data(), cam)
+                .map_err(|e| anyhow!("render: {e}"))?;
+            w.push(&frame).map_err(|e| anyhow!("video: {e}"))?;
+        }
+        run.step(policy).map_err(|e| anyhow!("{e}"))?;
+        let sim = &run.env().slots()[0].sim;
+        let s = sim.state();
+        let penetration = sim
+            .data()
+            .contact()
+            .iter()
+            .map(|k| -k.dist)
+            .fold(0.0f64, f64::max);
+        trace.push(TraceRow {
+            time: run.env().steps() as f64 * dt,
+            qacc: TRACED.map(|(j, _)| s.qdd[j]),
+            head_height: f64::from(run.env().head_heights()[0]),
+            base_z: s.base_pos[2],
+            base_vz: s.base_lin_vel_world[2],
+            max_torque: s.tau.iter().fold(0.0f64, |m, t| m.max(t.abs())),
+            penetration,
+        });
+    }
+    let outcome =
+        run.trials()[0].map_or_else(|| "undecided".to_string(), |t| t.outcome.name().into());
+    let (path, frames) = match video {
+        Some((_, _, w, _)) => {
+            let n = w.frames();
+            (Some(w.finish().map_err(|e| anyhow!("video: {e}"))?), n)
+        }
+        None => (None, 0),
+    };
+    Ok(Played {
+        outcome,
+        seconds: run.env().steps() as f64 * dt,
+        trace,
+        video: path,
+        frames,
+    })
+}
+
+/// Writes the joint-acceleration figure `png` and its data as CSV beside it.
+pub fn write_accel(played: &Played, title: &str, png: &Path) -> Result<PathBuf> {
+    let mut csv = String::from("time_s");
+    for (_, name) in TRACED {
+        let _ = write!(csv, ",{name}_qacc_rad_s2");
+    }
+    csv.push_str(",head_height_m,base_z_m,base_vz_m_s,max_torque_nm,penetration_m\n");
+    for r in &played.trace {
+        let _ = write!(csv, "{:.3}", r.time);
+        for v in r.qacc {
+            let _ = write!(csv, ",{v:.4}");
+        }
+        let _ = writeln!(
+            csv,
+            ",{:.4},{:.4},{:.4},{:.3},{:.5}",
+            r.head_height, r.base_z, r.base_vz, r.max_torque, r.penetration
+        );
+    }
+    let csv_path = png.with_extension("csv");
+    ahc_run::atomic::write(&csv_path, csv.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+    let mut chart = Chart::new(title, "time [s]", "joint acceleration [rad/s^2]");
+    for (k, (_, name)) in TRACED.iter().enumerate() {
+        let pts = played.trace.iter().map(|r| (r.time, r.qacc[k])).collect();
+        chart = chart.with(Series::new(*name, pts));
+    }
+    chart.write_png(png).map_err(|e| anyhow!("{e}"))?;
+    Ok(csv_path)
+}
+
+/// The policy of `run` and the task it plays by default.
+pub fn load_player(run: &Path) -> Result<(Box<dyn EvalPolicy>, EvalTask)> {
+    Ok(match load(run)? {
+        Loaded::Teacher(t, ahc_env::TaskKind::Walk) => (Box::new(t), EvalTask::Locomotion),
+        Loaded::Teacher(t, ahc_env::TaskKind::Recover) => (Box::new(t), EvalTask::Recovery),
+        Loaded::Student(s) => (Box::new(s), EvalTask::Recovery),
+    })
+}
+
+pub fn run(a: Args) -> Result<()> {
+    if a.video.is_none() && a.accel.is_none() {
+        return Err(anyhow!(
+            "nothing to write: give --video FILE and/or --accel FILE.png"
+        ));
+    }
+    let (mut policy, default_task) = load_player(&a.policy)?;
+    let task = match a.task {
+        Some(TaskArg::Locomotion) => EvalTask::Locomotion,
+        Some(TaskArg::Recovery) => EvalTask::Recovery,
+        None => default_task,
+    };
+    let kind: TerrainKind = a.terrain.into();
+    eprintln!(
+        "playing {} ({task:?} on {kind}, at most {} s)",
+        a.policy.display(),
+        a.seconds
+    );
+    let played = play(
+        policy.as_mut(),
+        &PlayOptions {
+            task,
+            kind,
+            seconds: a.seconds,
+            seed: a.seed,
+            video: a.video.as_deref(),
+            size: (a.width, a.height),
+            fps: a.fps,
+        },
+    )?;
+    println!("trial: {} after {:.2} s", played.outcome, played.seconds);
+    if let Some(v) = &played.video {
+        println!("video: {} ({} frames)", v.display(), played.frames);
+    }
+    if let Some(png) = &a.accel {
+        let title = format!("Hip and knee joint accelerations ({task:?} on {kind})");
+        let csv = write_accel(&played, &title, png)?;
+        println!("joint accelerations: {} ({})", png.display(), csv.display());
+    }
+    Ok(())
+}
