@@ -23,6 +23,7 @@ pub mod msg;
 pub mod policy;
 pub mod runner;
 pub mod safety;
+pub mod signals;
 pub mod transport;
 
 pub use config::{ConfigError, G1Config};
@@ -30,4 +31,5 @@ pub use controller::{Controller, Mode, Transition};
 pub use msg::{ImuState, LowCmd, LowState, MotorCmd, MotorState};
 pub use policy::{Policy, RobotObservation};
 pub use runner::{Control, RunReport, run, spawn_stdin_keys};
+pub use signals::stop_on_signals;
 pub use transport::{Transport, TransportError};

@@ -57,6 +57,14 @@ impl Control {
     fn is_shutdown(&self) -> bool {
         self.0.shutdown.load(Ordering::SeqCst)
     }
+    /// Whether shutdown was requested.
+    pub fn is_shutdown_requested(&self) -> bool {
+        self.is_shutdown()
+    }
+    /// Whether damping was requested and the command loop has not taken the request yet.
+    pub fn is_stop_requested(&self) -> bool {
+        self.0.stop.load(Ordering::SeqCst)
+    }
 }
 
 /// Reads stdin lines: empty or `s` = start, `d` = stop (damping), `q` = stop and quit.

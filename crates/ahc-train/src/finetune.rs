@@ -367,7 +367,7 @@ fn worker(
                         "cos {:+.3} -> {:+.3} | walk r {:.4} | recover r {:.4} | exchange {:.2} s",
                         s.cos_before / k,
                         s.cos_after / k,
-                        merged.get("walk/reward/task").copied().unwrap_or(f64::NAN),
+                        merged.get("walk/reward/walk").copied().unwrap_or(f64::NAN),
                         merged
                             .get("recover/reward/task")
                             .or(merged.get("recover/reward/total"))

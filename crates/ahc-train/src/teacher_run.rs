@@ -271,21 +271,17 @@ pub fn train_until(
                 ep.term_means.get(*term).copied().unwrap_or(f64::NAN),
             );
         }
+        // Episode means are NaN when no episode ended this iteration (recovery episodes end
+        // together every 500 steps): charts leave a gap instead of dropping to 0.
+        let nan = |v: f64| if ep.count > 0 { v } else { f64::NAN };
         row.insert("episode/count".into(), ep.count as f64);
-        row.insert("episode/length".into(), ep.mean_length);
+        row.insert("episode/length".into(), nan(ep.mean_length));
         row.insert(
             "episode/final_head_height".into(),
-            ep.mean_final_head_height,
+            nan(ep.mean_final_head_height),
         );
         row.insert("episode/divergences".into(), ep.divergences as f64);
-        row.insert(
-            "episode/stood_share".into(),
-            if ep.count > 0 {
-                ep.stood_share
-            } else {
-                f64::NAN
-            },
-        );
+        row.insert("episode/stood_share".into(), nan(ep.stood_share));
         row.insert("amp/loss".into(), amp_st.loss);
         row.insert("amp/gradient_penalty".into(), amp_st.gradient_penalty);
         row.insert("amp/d_reference".into(), amp_st.d_reference);

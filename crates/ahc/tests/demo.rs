@@ -1,6 +1,7 @@
 //! `ahc demo --minutes 2`: the whole pipeline end to end in the test suite, its report and the
-//! deployable bundle exist, the Table 1 layout lists every stage, and an existing output folder
-//! is not replaced without --force.
+//! deployable bundle exist, the Table 1 layout lists every stage, the video and the
+//! joint-acceleration trials are written, the fine-tuning report has its Table 2 row, and an
+//! existing output folder is not replaced without --force.
 
 use std::process::Command;
 
@@ -39,9 +40,28 @@ fn demo_runs_the_whole_pipeline_in_two_minutes() {
         "ahc/report/gradient_cosine.png",
         "bundle/policy.onnx",
         "bundle/deploy.json",
+        "teacher-recover/report/joint_acceleration.csv",
+        "student/report/joint_acceleration.png",
+        "ahc/report/joint_acceleration.png",
     ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
+    // The video of the fine-tuned policy: an MP4 (ffmpeg's "ftyp" box) of some frames.
+    let mp4 = std::fs::read(out.join("ahc-recovery.mp4")).expect("the demo video");
+    assert!(
+        mp4.len() > 10_000 && &mp4[4..8] == b"ftyp",
+        "{} bytes",
+        mp4.len()
+    );
+    assert!(
+        md.contains("ahc-recovery.mp4"),
+        "the report links the video"
+    );
+    let ft = std::fs::read_to_string(out.join("ahc/report/report.md")).unwrap();
+    assert!(
+        ft.contains("Table 2") && ft.contains("AHC (ours)"),
+        "the fine-tuning report has the Table 2 row:\n{ft}"
+    );
     // A second run refuses to overwrite.
     let o = run(&[]);
     assert!(!o.status.success());

@@ -1,7 +1,8 @@
 //! `ahc deploy --bundle DIR --robot g1 --iface NAME`: the exported policy on a Unitree G1 over
 //! its low-level DDS interface (`rt/lowstate`, `rt/lowcmd`): zero torque -> 2 s to the default
 //! pose -> hold -> run the policy (Enter or `s`) -> damping (`d`, `q` quits, or on any fault:
-//! stale state, NaN or out-of-range action). See `ahc_g1` for the safety rules.
+//! stale state, NaN or out-of-range action; Ctrl-C or SIGTERM: damping, then exit). See
+//! `ahc_g1` for the safety rules.
 
 use std::path::PathBuf;
 
@@ -38,7 +39,10 @@ pub fn run(a: Args) -> Result<()> {
     let Robot::G1 = a.robot;
     let control = ahc_g1::Control::default();
     ahc_g1::spawn_stdin_keys(control.clone());
-    eprintln!("keys: Enter or s = run the policy, d = damping, q = damping and quit");
+    ahc_g1::stop_on_signals(control.clone());
+    eprintln!(
+        "keys: Enter or s = run the policy, d = damping, q = damping and quit; Ctrl-C = damping and quit"
+    );
     let report = ahc_deploy::run_robot(&a.bundle, &a.iface, [a.vx, a.vy, a.wz], &control)
         .map_err(|e| anyhow!("{e}"))?;
     println!("{report:?}");

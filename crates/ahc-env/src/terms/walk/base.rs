@@ -1,4 +1,5 @@
-//! Terms on the base's motion: velocity tracking, [`AngVelXy`], [`Orientation`] and [`Stuck`].
+//! Terms on the base's motion: velocity tracking, [`AngVelXy`], [`Orientation`], [`Stuck`], and
+//! [`Alive`] (not in the paper).
 //!
 //! Velocities are the base-frame ones of `RobotState` (legged_gym's convention); the command is
 //! given in the heading frame, which differs from the base frame only by the base's tilt.
@@ -186,5 +187,22 @@ mod tests {
         // Lateral command counts: cmd (0, -0.25): |cmd| 0.25 >= 0.2: 1.
         f.command = [0.0, -0.25, 0.0];
         assert_close(t.value(&f.ctx()), 1.0);
+    }
+}
+
+/// `1` on every step the episode goes on: a survival bonus (not in the paper's table, scale 0
+/// there; unitree_rl_gym's G1 walks with one). With `only_positive_rewards` a policy that falls
+/// early loses nothing while its penalties outweigh the tracking reward; this term makes
+/// staying up worth something from the first iteration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Alive;
+
+impl Term for Alive {
+    fn name(&self) -> &'static str {
+        "alive"
+    }
+
+    fn value(&self, _ctx: &StepContext<'_>) -> f64 {
+        1.0
     }
 }

@@ -1,6 +1,7 @@
 //! The walking reward `r^w`: the 21 terms of the paper's appendix table "Reward Functions Used
 //! in Both Training Stages" (walking half), all in [`RewardGroup::Walk`], listed by [`terms`] in
-//! the table's order with the table's scales. Parameters: [`WalkTermParams`].
+//! the table's order with the table's scales, then `alive`, a survival bonus that is not in the
+//! paper (scale 0 unless a config sets it). Parameters: [`WalkTermParams`].
 //!
 //! Notation: `v`, `w` base linear and angular velocity (base frame), `g` unit gravity (base
 //! frame), `cmd = (vx, vy, wz)`, `q, qd, qdd, tau` the 20 joints, `a_t` the action, `h_i` sole
@@ -29,6 +30,7 @@
 //! | `collision` | `n_collision` (penalized bodies in contact) | -15.0 |
 //! | `feet_air_time` | `sum_feet (t_air,i - 0.5) I(first contact_i) I(\|cmd_xy\| > 0.1)` | 1.0 |
 //! | `stuck` | `I(\|v_xy\| <= 0.1) I(\|cmd_xy\| >= 0.2)` | -1.0 |
+//! | `alive` (not in the paper) | `1` | 0.0 (the cpu preset sets it) |
 //!
 //! Where the paper is not explicit, these choices are made (each term's doc says more):
 //! - Velocity tracking, `ang_vel_xy`, `stuck`: base-frame velocities (legged_gym), compared with
@@ -57,7 +59,7 @@ mod limits;
 mod params;
 mod smooth;
 
-pub use base::{AngVelXy, Orientation, Stuck, TrackAngVel, TrackLinVel};
+pub use base::{Alive, AngVelXy, Orientation, Stuck, TrackAngVel, TrackLinVel};
 pub use contact::{Collision, FeetAirTime, FeetClearance, FeetSlippage, FeetStumble};
 pub use limits::{ArmDeviation, HipDeviation, JointPosLimits, JointVelLimits, TorqueLimits};
 pub use params::WalkTermParams;
@@ -128,6 +130,7 @@ pub fn terms(p: &WalkTermParams) -> Vec<TermEntry> {
         TermEntry::new(Collision, -15.0, g),
         TermEntry::new(air_time, 1.0, g),
         TermEntry::new(stuck, -1.0, g),
+        TermEntry::new(Alive, 0.0, g),
     ]
 }
 
@@ -182,7 +185,8 @@ mod tests {
     #[test]
     fn default_terms_are_the_papers_table() {
         let list = terms(&WalkTermParams::default());
-        assert_eq!(list.len(), 21);
+        assert_eq!(list.len(), 22, "the paper's 21 and alive");
+        assert_eq!((list[21].term.name(), list[21].scale), ("alive", 0.0));
         for (e, (name, scale)) in list.iter().zip(PAPER) {
             assert_eq!(e.term.name(), name);
             assert_eq!(e.scale, scale, "{name}");
@@ -191,17 +195,18 @@ mod tests {
         let mut names: Vec<_> = list.iter().map(|e| e.term.name()).collect();
         names.sort_unstable();
         names.dedup();
-        assert_eq!(names.len(), 21, "names must be unique");
+        assert_eq!(names.len(), 22, "names must be unique");
     }
 
     #[test]
     fn standing_still_with_zero_command_is_optimal() {
         // Default pose, at rest, upright, feet flat, zero actions and command: both tracking
-        // kernels exp(0) = 1, every penalty 0, no first contact so no air time reward.
+        // kernels exp(0) = 1, every penalty 0, no first contact so no air time reward; `alive`
+        // is 1 on every step.
         let f = Fixture::standing();
         let ctx = f.ctx();
         for e in terms(&WalkTermParams::default()) {
-            let want = if e.term.name().starts_with("track_") {
+            let want = if e.term.name().starts_with("track_") || e.term.name() == "alive" {
                 1.0
             } else {
                 0.0
