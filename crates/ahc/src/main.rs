@@ -5,6 +5,7 @@
 
 mod cmd;
 mod io;
+mod live_view;
 mod policy;
 mod scene;
 

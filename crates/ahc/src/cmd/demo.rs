@@ -102,6 +102,7 @@ pub fn run(a: Args) -> Result<()> {
             seconds: 8.0,
             seed: 0,
             video: Some(&video),
+            view: false,
             size: (320, 240),
             fps: 25.0,
         },

@@ -1,8 +1,9 @@
 //! `ahc play --policy RUN [--terrain plane|slope|hurdle|discrete] [--task locomotion|recovery]
-//! [--video out.mp4|out.gif] [--accel out.png]`: one trial of the paper's Table 1 protocol with
-//! a trained policy (1 env on one 8 m x 8 m evaluation patch), rendered headless through
-//! MuJoCo's offscreen renderer (EGL) into an MP4 or GIF, and the hip and knee joint
-//! accelerations over the trial (the paper's joint-acceleration figure) as PNG plus CSV.
+//! [--video out.mp4|out.gif] [--view] [--accel out.png]`: one trial of the paper's Table 1
+//! protocol with a trained policy (1 env on one 8 m x 8 m evaluation patch), rendered headless
+//! through MuJoCo's offscreen renderer (EGL) into an MP4 or GIF and/or shown live in a window
+//! where a display exists (`crate::live_view`), and the hip and knee joint accelerations over
+//! the trial (the paper's joint-acceleration figure) as PNG plus CSV.
 //!
 //! The default task follows the policy: a walking teacher walks, a recovery teacher gets up, a
 //! student (distilled or fine-tuned) does recovery (it stands up, then holds the stand; give
@@ -59,6 +60,9 @@ pub struct Args {
     /// Video file (.mp4 through ffmpeg, or .gif).
     #[arg(long)]
     video: Option<PathBuf>,
+    /// Show the trial live in a window (needs a display; ffplay from Debian's ffmpeg).
+    #[arg(long)]
+    view: bool,
     /// Hip and knee joint accelerations over the trial: a PNG (and a CSV beside it).
     #[arg(long)]
     accel: Option<PathBuf>,
@@ -85,6 +89,8 @@ pub struct PlayOptions<'a> {
     pub seconds: f64,
     pub seed: u64,
     pub video: Option<&'a Path>,
+    /// Show the frames live in a window too.
+    pub view: bool,
     pub size: (u32, u32),
     pub fps: f64,
 }
@@ -141,33 +147,52 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
     let mut run =
         PatchRun::new(&cfg, o.task, o.kind, policy.multi_behavior()).map_err(|e| anyhow!("{e}"))?;
     let dt = run.env().config().sim.policy_dt();
+    let mut camera = None;
+    let mut every = 1;
+    if o.video.is_some() || o.view {
+        if !(o.fps.is_finite() && o.fps > 0.0) {
+            return Err(anyhow!("--fps {}: must be positive", o.fps));
+        }
+        every = (1.0 / (o.fps * dt)).round().max(1.0) as u64;
+        let model = run.env().slots()[0].sim.model();
+        let renderer =
+            Renderer::new(model, o.size.0, o.size.1).map_err(|e| anyhow!("renderer: {e}"))?;
+        let cam = Camera::tracking_named(model, ahc_sim::robot::names::PELVIS)
+            .map_err(|e| anyhow!("camera: {e}"))?;
+        camera = Some((renderer, cam));
+    }
+    let fps = 1.0 / (every as f64 * dt);
     let mut video = match o.video {
         None => None,
         Some(path) => {
-            if !(o.fps.is_finite() && o.fps > 0.0) {
-                return Err(anyhow!("--fps {}: must be positive", o.fps));
-            }
-            let every = (1.0 / (o.fps * dt)).round().max(1.0) as u64;
-            let model = run.env().slots()[0].sim.model();
-            let renderer =
-                Renderer::new(model, o.size.0, o.size.1).map_err(|e| anyhow!("renderer: {e}"))?;
-            let camera = Camera::tracking_named(model, ahc_sim::robot::names::PELVIS)
-                .map_err(|e| anyhow!("camera: {e}"))?;
-            let writer = VideoWriter::create(path, 1.0 / (every as f64 * dt))
-                .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-            Some((renderer, camera, writer, every))
+            Some(VideoWriter::create(path, fps).map_err(|e| anyhow!("{}: {e}", path.display()))?)
         }
+    };
+    let mut view = if o.view {
+        Some(crate::live_view::LiveView::open(
+            o.size.0, o.size.1, fps, "ahc play",
+        )?)
+    } else {
+        None
     };
     let mut trace = Vec::new();
     let max_steps = (o.seconds / dt).round().max(1.0) as u64;
     while run.remaining() > 0 && run.env().steps() < max_steps {
-        if let Some((r, cam, w, every)) = video.as_mut()
-            && run.env().steps().is_multiple_of(*every)
+        if let Some((r, cam)) = camera.as_mut()
+            && run.env().steps().is_multiple_of(every)
         {
             let frame = r
                 .render(run.env().slots()[0].sim.data(), cam)
                 .map_err(|e| anyhow!("render: {e}"))?;
-            w.push(&frame).map_err(|e| anyhow!("video: {e}"))?;
+            if let Some(w) = video.as_mut() {
+                w.push(&frame).map_err(|e| anyhow!("video: {e}"))?;
+            }
+            if let Some(v) = view.as_mut()
+                && !v.show(&frame)?
+            {
+                eprintln!("window closed: trial stopped");
+                break;
+            }
         }
         run.step(policy).map_err(|e| anyhow!("{e}"))?;
         let sim = &run.env().slots()[0].sim;
@@ -190,8 +215,11 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
     }
     let outcome =
         run.trials()[0].map_or_else(|| "undecided".to_string(), |t| t.outcome.name().into());
+    if let Some(v) = view {
+        v.close()?;
+    }
     let (path, frames) = match video {
-        Some((_, _, w, _)) => {
+        Some(w) => {
             let n = w.frames();
             (Some(w.finish().map_err(|e| anyhow!("video: {e}"))?), n)
         }
@@ -245,9 +273,9 @@ pub fn load_player(run: &Path) -> Result<(Box<dyn EvalPolicy>, EvalTask)> {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    if a.video.is_none() && a.accel.is_none() {
+    if a.video.is_none() && a.accel.is_none() && !a.view {
         return Err(anyhow!(
-            "nothing to write: give --video FILE and/or --accel FILE.png"
+            "nothing to do: give --view, --video FILE and/or --accel FILE.png"
         ));
     }
     let (mut policy, default_task) = load_player(&a.policy)?;
@@ -270,6 +298,7 @@ pub fn run(a: Args) -> Result<()> {
             seconds: a.seconds,
             seed: a.seed,
             video: a.video.as_deref(),
+            view: a.view,
             size: (a.width, a.height),
             fps: a.fps,
         },

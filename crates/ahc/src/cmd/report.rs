@@ -42,6 +42,7 @@ pub fn write_report(run: &Path, out: &Path, rollout: bool) -> Result<Vec<PathBuf
                     seconds: TRIAL_SECONDS,
                     seed: 0,
                     video: None,
+                    view: false,
                     size: (0, 0),
                     fps: 0.0,
                 },
