@@ -86,6 +86,8 @@ const PLOTS: &[Plot] = &[
 pub struct Written {
     pub charts: Vec<PathBuf>,
     pub markdown: PathBuf,
+    /// The run's Table 2 row, when it is a fine-tuning run.
+    pub table2: Option<crate::table2::Row>,
 }
 
 /// Mean over this many logged iterations for "start" and "end".
@@ -129,9 +131,10 @@ pub fn write(run: &Path, out: &Path) -> Result<Written, ReportError> {
     let config = std::fs::read_to_string(run.join("config.toml")).unwrap_or_default();
     if let Some(method) = crate::table2::method_of(&config) {
         let name = run.display().to_string();
-        if let Some(r) = crate::table2::row(&name, method, &log) {
+        written.table2 = crate::table2::row(&name, method, &log);
+        if let Some(r) = &written.table2 {
             md.push_str("\n## Gradient conflict (the paper's Table 2 layout)\n\n");
-            md.push_str(&crate::table2::markdown(&[r]));
+            md.push_str(&crate::table2::markdown(std::slice::from_ref(r)));
         }
     }
     md.push_str("\nCharts:\n\n");

@@ -27,8 +27,13 @@ pub struct Args {
 /// Seconds of the joint-acceleration trial.
 const TRIAL_SECONDS: f64 = 8.0;
 
-/// Writes the report of `run` into `out`; returns the files written.
-pub fn write_report(run: &Path, out: &Path, rollout: bool) -> Result<Vec<PathBuf>> {
+/// Writes the report of `run` into `out`; returns the files written and the run's Table 2
+/// row (fine-tuning runs).
+pub fn write_report(
+    run: &Path,
+    out: &Path,
+    rollout: bool,
+) -> Result<(Vec<PathBuf>, Option<ahc_report::table2::Row>)> {
     let w = ahc_report::run_report::write(run, out)?;
     let mut files = w.charts.clone();
     if rollout && run.join("checkpoints").is_dir() {
@@ -65,7 +70,7 @@ pub fn write_report(run: &Path, out: &Path, rollout: bool) -> Result<Vec<PathBuf
         }
     }
     files.push(w.markdown);
-    Ok(files)
+    Ok((files, w.table2))
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -75,18 +80,11 @@ pub fn run(a: Args) -> Result<()> {
     let mut rows = Vec::new();
     for run in &a.runs {
         let out = a.out.clone().unwrap_or_else(|| run.join("report"));
-        for f in write_report(run, &out, !a.no_rollout)? {
+        let (files, row) = write_report(run, &out, !a.no_rollout)?;
+        for f in files {
             println!("{}", f.display());
         }
-        let config = std::fs::read_to_string(run.join("config.toml")).unwrap_or_default();
-        if let Some(method) = ahc_report::table2::method_of(&config) {
-            let log = ahc_report::MetricsLog::read(&run.join("metrics.csv"))?;
-            rows.extend(ahc_report::table2::row(
-                &run.display().to_string(),
-                method,
-                &log,
-            ));
-        }
+        rows.extend(row);
     }
     if rows.len() > 1 {
         println!("\n{}", ahc_report::table2::markdown(&rows));
