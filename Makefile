@@ -17,8 +17,10 @@ build: setup
 demo: build
 	target/release/ahc demo --force --out $(OUT)
 
-## The test suite (real simulator, no mocks).
+## The test suite (real simulator, no mocks): the set-up scripts' fresh-machine path, then the
+## workspace's tests.
 test: setup
+	scripts/tests/setup-paths.sh
 	$(CARGO) test --workspace --release
 
 ## Benchmarks: the batched simulator against the bare mj_step floor.

@@ -25,7 +25,15 @@ ok() {
   [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$WANT" ] && [ -d "$DEST/cyclonedds" ]
 }
 
+# The final verification runs on every call, installed just now or long ago, so a fresh machine
+# and one that has everything take the same path through it.
+verify() {
+  PYTHONPATH="$DEST" python3 -S -c 'import cyclonedds.domain, cyclonedds.idl' \
+    || fail "$WANT is in $DEST but 'import cyclonedds' fails there (remove $DEST and run scripts/setup-dds.sh)"
+}
+
 if ok; then
+  verify
   [ $check_only = 1 ] && say "ok ($WANT in $DEST)"
   exit 0
 fi
@@ -40,7 +48,6 @@ mkdir -p "$DEST"
 PIP_ROOT_USER_ACTION=ignore python3 -m pip install --quiet --disable-pip-version-check \
   --no-deps --only-binary=:all: --target "$DEST" "$WANT" \
   || fail "pip could not install $WANT (is PyPI reachable? is python3 a CPython 3.10+ on x86_64/aarch64?)"
-PYTHONPATH="$DEST" python3 -c 'import cyclonedds.domain, cyclonedds.idl' \
-  || fail "$WANT installed but 'import cyclonedds' fails in $DEST"
+verify
 echo "$WANT" > "$STAMP"
 say "done: $WANT in $DEST"

@@ -31,7 +31,15 @@ ok() {
     && [ -d "$DEST/onnxruntime" ] && [ -d "$DEST/numpy" ]
 }
 
+# The final verification runs on every call, installed just now or long ago, so a fresh machine
+# and one that has everything take the same path through it.
+verify() {
+  PYTHONPATH="$DEST" python3 -S -c 'import numpy, onnxruntime; onnxruntime.InferenceSession' \
+    || fail "$WANT is in $DEST but 'import onnxruntime' fails there (remove $DEST and run scripts/setup-onnx.sh)"
+}
+
 if ok; then
+  verify
   [ $check_only = 1 ] && say "ok ($WANT in $DEST)"
   exit 0
 fi
@@ -48,6 +56,7 @@ if command -v flock >/dev/null; then
   exec 9>"$ROOT/.deps/setup-onnx.lock"
   flock 9
   if ok; then
+    verify
     say "ok ($WANT in $DEST, installed meanwhile)"
     exit 0
   fi
@@ -63,7 +72,6 @@ start=$(date +%s)
 PIP_ROOT_USER_ACTION=ignore python3 -m pip install --quiet --disable-pip-version-check \
   --no-deps --only-binary=:all: --target "$DEST" $WANT \
   || fail "pip could not install $WANT (is PyPI reachable? is python3 a CPython 3.11+ on x86_64/aarch64 Linux?)"
-PYTHONPATH="$DEST" python3 -S -c 'import numpy, onnxruntime; onnxruntime.InferenceSession' \
-  || fail "$WANT installed but 'import onnxruntime' fails in $DEST"
+verify
 echo "$WANT" > "$STAMP"
 say "done in $(($(date +%s) - start)) s: $WANT in $DEST"

@@ -29,8 +29,11 @@ if command -v dpkg-query >/dev/null; then
   done
 else
   # Not a Debian-like system: judge by the files and programs themselves.
-  ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1' || missing+=(libegl1)
-  ldconfig -p 2>/dev/null | grep -q 'libEGL_mesa.so.0' || missing+=(libegl-mesa0)
+  # Capture first, then match: `cmd | grep -q` under pipefail fails when grep's early exit kills
+  # cmd with SIGPIPE.
+  libs="$(ldconfig -p 2>/dev/null || true)"
+  [[ "$libs" == *libEGL.so.1* ]] || missing+=(libegl1)
+  [[ "$libs" == *libEGL_mesa.so.0* ]] || missing+=(libegl-mesa0)
   command -v ffmpeg >/dev/null || missing+=(ffmpeg)
 fi
 for tool in ffmpeg ffprobe; do
@@ -39,8 +42,22 @@ for tool in ffmpeg ffprobe; do
   fi
 done
 
+# The final verification runs on every call, installed just now or long ago, so a fresh machine
+# and one that has everything take the same path through it.
+verify() {
+  for tool in ffmpeg ffprobe; do
+    command -v "$tool" >/dev/null || fail "$tool is not on PATH (Debian package ffmpeg)"
+  done
+  # Capture the list, then match: `ffmpeg ... | grep -q` under pipefail fails when grep's early
+  # exit kills ffmpeg with SIGPIPE (issue 15).
+  local encoders
+  encoders="$(ffmpeg -hide_banner -encoders 2>/dev/null)" || fail "'ffmpeg -encoders' failed"
+  [[ "$encoders" == *libx264* ]] || fail "this ffmpeg has no libx264 encoder (needed for MP4 videos)"
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
-  [ $check_only = 1 ] && say "ok (${PACKAGES[*]})"
+  verify
+  [ $check_only = 1 ] && say "ok (${PACKAGES[*]}, ffmpeg with libx264)"
   exit 0
 fi
 [ $check_only = 1 ] && fail "missing: ${missing[*]}: run scripts/setup-render.sh"
@@ -58,9 +75,5 @@ export DEBIAN_FRONTEND=noninteractive
 "${SUDO[@]}" apt-get update -qq || fail "apt-get update failed (are the package mirrors reachable?)"
 "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null \
   || fail "apt-get install ${missing[*]} failed"
-for tool in ffmpeg ffprobe; do
-  command -v "$tool" >/dev/null || fail "$tool is still not on PATH after installing ffmpeg"
-done
-ffmpeg -hide_banner -encoders 2>/dev/null | grep -q libx264 \
-  || fail "this ffmpeg has no libx264 encoder (needed for MP4 videos)"
+verify
 say "done"

@@ -36,7 +36,17 @@ for part in setup-mpi setup-render setup-dds setup-onnx; do
   if [ $check_only = 1 ]; then "$ROOT/scripts/$part.sh" --check; else "$ROOT/scripts/$part.sh"; fi
 done
 
+# The final verification runs on every call, installed just now or long ago, so a fresh machine
+# and one that has everything take the same path through it.
+verify() {
+  command -v cargo >/dev/null || fail "cargo not found: install the Rust toolchain (rustup) first"
+  [ -e "$LIB/libmujoco.so" ] || fail "$LIB/libmujoco.so is missing or a broken link: run 'make clean-deps setup'"
+  [ -f "$PY/mjlab/asset_zoo/robots/unitree_g1/xmls/g1.xml" ] \
+    || fail "the G1 model is missing in $PY: run 'make clean-deps setup'"
+}
+
 if ok; then
+  verify
   [ $check_only = 1 ] && say "ok ($WANT in $DEPS)"
   exit 0
 fi
@@ -66,5 +76,6 @@ SO="$PY/mujoco/libmujoco.so.$MUJOCO_VERSION"
 ln -sf "../py/mujoco/libmujoco.so.$MUJOCO_VERSION" "$LIB/libmujoco.so"
 ln -sf "../py/mujoco/libmujoco.so.$MUJOCO_VERSION" "$LIB/libmujoco.so.$MUJOCO_VERSION"
 [ -f "$PY/mjlab/asset_zoo/robots/unitree_g1/xmls/g1.xml" ] || fail "the mjlab wheel has no G1 model"
+verify
 echo "$WANT" > "$STAMP"
 say "done: libmujoco in $LIB, G1 model in $PY/mjlab/asset_zoo/robots/unitree_g1/xmls"
