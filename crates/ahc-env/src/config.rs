@@ -54,8 +54,14 @@ pub struct WalkConfig {
     /// dominating early, an unclipped return teaches the policy to fall at once (measured: 6-step
     /// episodes after 100 iterations of the cpu preset).
     pub only_positive_rewards: bool,
-    /// Bodies whose contact ends the episode (the torso is fused into the pelvis).
+    /// Bodies whose contact with the ground ends the episode (the torso is fused into the
+    /// pelvis).
     pub terminate_contacts: Vec<String>,
+    /// Whether a `terminate_contacts` body touching the robot itself (a hand on the torso)
+    /// ends the episode too. Off: self-contact is the `collision` term's business, and the
+    /// fused torso is large enough that an arm swinging against it would end episodes of a
+    /// robot that stands.
+    pub terminate_on_self_contact: bool,
     /// Bodies counted by the collision term.
     pub collision_bodies: Vec<String>,
     /// The episode ends when the base is lower than this above the terrain [m].
@@ -74,6 +80,7 @@ impl Default for WalkConfig {
             scales: BTreeMap::new(),
             only_positive_rewards: true,
             terminate_contacts: vec!["pelvis".into()],
+            terminate_on_self_contact: false,
             collision_bodies: [
                 both("hip_roll_link"),
                 both("hip_yaw_link"),

@@ -29,6 +29,48 @@ pub enum EpisodeEnd {
     Diverged,
 }
 
+/// Which termination ended a failed episode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Failure {
+    /// Walk: the base is lower than `walk.min_base_height` above the terrain.
+    BaseHeight,
+    /// Walk: the base tilted past `walk.max_gravity_z`.
+    Tilt,
+    /// Walk: a `walk.terminate_contacts` body touches the ground.
+    GroundContact,
+    /// Walk: a `walk.terminate_contacts` body touches the robot (with
+    /// `walk.terminate_on_self_contact`).
+    SelfContact,
+    /// Recover: a joint moves faster than `recover.max_joint_speed`.
+    JointSpeed,
+    /// Recover: the base moves faster than `recover.max_base_speed`.
+    BaseSpeed,
+}
+
+impl Failure {
+    /// Every reason, in log order.
+    pub const ALL: [Failure; 6] = [
+        Failure::BaseHeight,
+        Failure::Tilt,
+        Failure::GroundContact,
+        Failure::SelfContact,
+        Failure::JointSpeed,
+        Failure::BaseSpeed,
+    ];
+
+    /// The name in logs (`episode/end_<name>`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Failure::BaseHeight => "base_height",
+            Failure::Tilt => "tilt",
+            Failure::GroundContact => "ground_contact",
+            Failure::SelfContact => "self_contact",
+            Failure::JointSpeed => "joint_speed",
+            Failure::BaseSpeed => "base_speed",
+        }
+    }
+}
+
 /// A finished episode, for logging.
 #[derive(Clone, Debug)]
 pub struct FinishedEpisode {
@@ -38,6 +80,8 @@ pub struct FinishedEpisode {
     pub group_sums: Vec<f64>,
     pub length: usize,
     pub end: EpisodeEnd,
+    /// The first termination that fired, for failed episodes.
+    pub failure: Option<Failure>,
     /// Head height above the terrain at the end [m].
     pub final_head_height: f64,
     /// Distance walked from the start [m].
@@ -305,7 +349,12 @@ impl Slot {
             *sum += v;
         }
 
-        let failed = !diverged && self.failed(sh, &ctx);
+        let failure = if diverged {
+            None
+        } else {
+            self.failure(sh, &ctx)
+        };
+        let failed = failure.is_some();
         let timed_out = self.steps as f64 * dt >= cfg.episode_length() - 1e-9;
         self.terminated = diverged || failed;
         self.truncated = timed_out && !self.terminated;
@@ -328,6 +377,7 @@ impl Slot {
                 group_sums: self.group_sums.clone(),
                 length: self.steps,
                 end,
+                failure,
                 final_head_height: head_height,
                 distance,
                 divergence: self.sim.last_divergence.as_ref().map(|r| r.to_string()),
@@ -347,22 +397,41 @@ impl Slot {
         self.history.push(&self.obs);
     }
 
-    /// Task terminations other than the time-out.
-    fn failed(&self, sh: &Shared, ctx: &StepContext<'_>) -> bool {
+    /// The task termination (other than the time-out) that fires now, if any; the first in
+    /// [`Failure::ALL`]'s order when several do.
+    fn failure(&self, sh: &Shared, ctx: &StepContext<'_>) -> Option<Failure> {
         let s = ctx.s;
         match sh.cfg.task {
-            TaskKind::Walk if Self::eval_scene(sh).is_some_and(|e| !e.fall_terminates) => false,
+            TaskKind::Walk if Self::eval_scene(sh).is_some_and(|e| !e.fall_terminates) => None,
             TaskKind::Walk => {
                 let w = &sh.cfg.walk;
-                ctx.base_height < w.min_base_height
-                    || s.gravity[2] > w.max_gravity_z
-                    || sh.terminate_bodies.iter().any(|&b| s.body_contacts[b] > 0)
+                let touches = |counts: &[u16]| sh.terminate_bodies.iter().any(|&b| counts[b] > 0);
+                let self_contact = sh
+                    .terminate_bodies
+                    .iter()
+                    .any(|&b| s.body_contacts[b] > s.body_ground_contacts[b]);
+                if ctx.base_height < w.min_base_height {
+                    Some(Failure::BaseHeight)
+                } else if s.gravity[2] > w.max_gravity_z {
+                    Some(Failure::Tilt)
+                } else if touches(&s.body_ground_contacts) {
+                    Some(Failure::GroundContact)
+                } else if w.terminate_on_self_contact && self_contact {
+                    Some(Failure::SelfContact)
+                } else {
+                    None
+                }
             }
             TaskKind::Recover => {
                 let r = &sh.cfg.recover;
                 let v = s.base_lin_vel_world;
-                s.qd.iter().any(|qd| qd.abs() > r.max_joint_speed)
-                    || (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > r.max_base_speed
+                if s.qd.iter().any(|qd| qd.abs() > r.max_joint_speed) {
+                    Some(Failure::JointSpeed)
+                } else if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > r.max_base_speed {
+                    Some(Failure::BaseSpeed)
+                } else {
+                    None
+                }
             }
         }
     }

@@ -32,7 +32,7 @@ use crate::config::{EnvConfig, SceneKind, TaskKind};
 use crate::context::RobotInfo;
 use crate::error::EnvError;
 use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
-use crate::slot::{EpisodeEnd, FinishedEpisode, Shared, Slot};
+use crate::slot::{EpisodeEnd, Failure, FinishedEpisode, Shared, Slot};
 use crate::term_set::TermSet;
 
 /// Means over the episodes that finished since the last drain.
@@ -45,6 +45,8 @@ pub struct EpisodeStats {
     pub group_means: BTreeMap<String, f64>,
     pub mean_length: f64,
     pub time_outs: usize,
+    /// Failed episodes by the termination that ended them ([`Failure::name`]).
+    pub failures_by_reason: BTreeMap<&'static str, usize>,
     pub failures: usize,
     pub divergences: usize,
     pub mean_final_head_height: f64,
@@ -508,6 +510,10 @@ impl VecEnv {
         st.mean_length = eps.iter().map(|e| e.length as f64).sum::<f64>() / n;
         st.time_outs = eps.iter().filter(|e| e.end == EpisodeEnd::TimeOut).count();
         st.failures = eps.iter().filter(|e| e.end == EpisodeEnd::Failure).count();
+        for reason in Failure::ALL {
+            let n = eps.iter().filter(|e| e.failure == Some(reason)).count();
+            st.failures_by_reason.insert(reason.name(), n);
+        }
         st.divergences = eps.iter().filter(|e| e.end == EpisodeEnd::Diverged).count();
         st.mean_final_head_height = eps.iter().map(|e| e.final_head_height).sum::<f64>() / n;
         st.mean_distance = eps.iter().map(|e| e.distance).sum::<f64>() / n;

@@ -28,11 +28,52 @@ pub fn save<M: Module>(module: &M, path: impl AsRef<Path>) -> Result<()> {
     write_atomic(path, &bytes)
 }
 
-/// The safetensors bytes of `module`'s parameters.
+/// The safetensors bytes of `module`'s parameters, the same bytes for the same parameters (the
+/// header's keys sorted: burn writes its metadata from a hash map, in a different order in
+/// every process).
 pub fn to_bytes<M: Module>(module: &M) -> std::result::Result<Vec<u8>, String> {
     let mut store = SafetensorsStore::from_bytes(None);
     module.save_into(&mut store).map_err(|e| e.to_string())?;
-    store.get_bytes().map_err(|e| e.to_string())
+    canonical_header(store.get_bytes().map_err(|e| e.to_string())?)
+}
+
+/// Safetensors bytes with the JSON header rewritten with sorted keys (data untouched; the
+/// header padded with spaces to a multiple of 8 bytes, as the format asks).
+fn canonical_header(bytes: Vec<u8>) -> std::result::Result<Vec<u8>, String> {
+    fn sorted(v: serde_json::Value) -> serde_json::Value {
+        match v {
+            serde_json::Value::Object(map) => {
+                let entries: std::collections::BTreeMap<_, _> = map.into_iter().collect();
+                serde_json::Value::Object(
+                    entries.into_iter().map(|(k, v)| (k, sorted(v))).collect(),
+                )
+            }
+            other => other,
+        }
+    }
+    let bad = || "safetensors bytes without a valid header".to_string();
+    let len = u64::from_le_bytes(
+        bytes
+            .get(..8)
+            .ok_or_else(bad)?
+            .try_into()
+            .map_err(|_| bad())?,
+    );
+    let end = usize::try_from(len)
+        .map_err(|_| bad())?
+        .checked_add(8)
+        .ok_or_else(bad)?;
+    let header: serde_json::Value =
+        serde_json::from_slice(bytes.get(8..end).ok_or_else(bad)?).map_err(|e| e.to_string())?;
+    let mut text = serde_json::to_vec(&sorted(header)).map_err(|e| e.to_string())?;
+    while !text.len().is_multiple_of(8) {
+        text.push(b' ');
+    }
+    let mut out = Vec::with_capacity(8 + text.len() + bytes.len() - end);
+    out.extend_from_slice(&(text.len() as u64).to_le_bytes());
+    out.extend_from_slice(&text);
+    out.extend_from_slice(&bytes[end..]);
+    Ok(out)
 }
 
 /// Loads the parameters in `path` into `module` and returns it. Every parameter of the module

@@ -181,21 +181,43 @@ mod tests {
 }
 
 struct Reinit {
-    rng: rand_pcg::Pcg64,
+    /// `None`: only set the ids (weights loaded next).
+    rng: Option<rand_pcg::Pcg64>,
+    /// Field names from the module's root to the parameter being mapped.
+    path: Vec<String>,
 }
 
 impl ModuleMapper for Reinit {
+    fn enter_module(&mut self, name: &str, _container_type: &str) {
+        self.path.push(name.to_string());
+    }
+
+    fn exit_module(&mut self, _name: &str, _container_type: &str) {
+        self.path.pop();
+    }
+
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
         use rand::Rng;
+        // Only what burn initializes from its process-global generator: linear layers' weights
+        // and biases. Anything else (a policy's `log_std`, set from the config) is constant
+        // already and keeps its value.
+        // Every parameter gets an id made from its path, not burn's random one: Adam's state is
+        // keyed by parameter id, so a resumed run's fresh module must carry the ids of the run
+        // that saved the state, and one seed must write the same optimizer file.
+        let (_, tensor, mapper) = param.consume();
+        let param = Param::from_mapped_value(path_id(&self.path), tensor, mapper);
+        let field = self.path.last().map(String::as_str);
+        let redraw = matches!((D, field), (2, Some("weight")) | (1, Some("bias")));
+        let Some(rng) = self.rng.as_mut().filter(|_| redraw) else {
+            return param;
+        };
         param.map(|t| {
             let shape = t.shape();
             let n = shape.num_elements();
             let dims = shape.dims::<D>();
             let values: Vec<f32> = if D == 2 {
                 let bound = 1.0 / (dims[0] as f32).sqrt();
-                (0..n)
-                    .map(|_| self.rng.random_range(-bound..bound))
-                    .collect()
+                (0..n).map(|_| rng.random_range(-bound..bound)).collect()
             } else {
                 vec![0.0; n]
             };
@@ -206,13 +228,39 @@ impl ModuleMapper for Reinit {
     }
 }
 
-/// The module with weights drawn from a seeded generator (matrices `[in, out]`: uniform in
-/// `+-1/sqrt(in)`; vectors, i.e. biases: zero), independent of burn's process-global RNG, so
-/// workers in threads and in separate processes start from the same parameters.
+/// A parameter id from the parameter's path in its module (FNV-1a of `a.b.c`).
+fn path_id(path: &[String]) -> burn::module::ParamId {
+    let hash = path
+        .join(".")
+        .bytes()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+        });
+    burn::module::ParamId::from(hash)
+}
+
+/// The module with its linear layers drawn from a seeded generator (weights `[in, out]`:
+/// uniform in `+-1/sqrt(in)`; biases: zero), independent of burn's process-global RNG, so two
+/// runs with one seed, and workers in threads or in separate processes, start from the same
+/// parameters. Other parameters (a policy's `log_std`) keep the values they were built with.
+/// Every parameter's id is derived from its path, so optimizer state saved by one run applies
+/// to the same module built by another (resume).
 pub fn seeded_init<M: Module>(module: M, seed: u64) -> M {
     use rand::SeedableRng;
     let mut r = Reinit {
-        rng: rand_pcg::Pcg64::seed_from_u64(seed),
+        rng: Some(rand_pcg::Pcg64::seed_from_u64(seed)),
+        path: Vec::new(),
+    };
+    module.map(&mut r)
+}
+
+/// The module with every parameter's id derived from its path (values untouched): for a module
+/// whose weights are loaded right after, so that its optimizer state is saved and restored
+/// under the same ids in every process.
+pub fn path_ids<M: Module>(module: M) -> M {
+    let mut r = Reinit {
+        rng: None,
+        path: Vec::new(),
     };
     module.map(&mut r)
 }

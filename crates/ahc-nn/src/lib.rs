@@ -38,6 +38,7 @@ pub mod gaussian;
 pub mod mlp;
 pub mod moe;
 pub mod normalizer;
+pub mod optim_state;
 
 #[cfg(test)]
 mod tests;

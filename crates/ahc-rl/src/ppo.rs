@@ -145,7 +145,11 @@ pub struct IterationStats {
     pub value_loss: Vec<f64>,
     pub entropy: f64,
     pub kl: f64,
+    /// Mean over the iteration's minibatch steps of the rate each step used (with the adaptive
+    /// rule it moves every minibatch, so the rate after the last one says little).
     pub learning_rate: f64,
+    /// Smallest and largest rate used by a minibatch step of the iteration.
+    pub learning_rate_range: [f64; 2],
     /// Mean reward per step per group over the rollout.
     pub mean_reward: Vec<f64>,
     /// Seconds collecting (simulation + inference) and updating.
@@ -272,12 +276,16 @@ impl Ppo {
             ..Default::default()
         };
         let mut updates = 0;
+        let (mut lr_sum, mut lr_min, mut lr_max) = (0.0, f64::INFINITY, 0.0f64);
         for _ in 0..self.cfg.epochs {
             idx.shuffle(rng);
             for m in 0..self.cfg.minibatches {
                 let ids = &idx[m * mb_size..(m + 1) * mb_size];
                 let mb = self.minibatch(ids, &adv, &returns);
                 let u = ac.update(&mb, &self.cfg, self.learning_rate);
+                lr_sum += self.learning_rate;
+                lr_min = lr_min.min(self.learning_rate);
+                lr_max = lr_max.max(self.learning_rate);
                 if self.cfg.adaptive_lr {
                     if u.kl > 2.0 * self.cfg.desired_kl {
                         self.learning_rate = (self.learning_rate / 1.5).max(1e-5);
@@ -299,7 +307,8 @@ impl Ppo {
         stats.entropy /= k;
         stats.kl /= k;
         stats.value_loss.iter_mut().for_each(|v| *v /= k);
-        stats.learning_rate = self.learning_rate;
+        stats.learning_rate = lr_sum / k;
+        stats.learning_rate_range = [lr_min, lr_max];
         stats.mean_reward = reward_sum
             .iter()
             .map(|r| r / (self.cfg.steps_per_env * n) as f64)

@@ -264,6 +264,7 @@ impl RobotSim {
         let s = &mut self.state;
         s.body_force.iter_mut().for_each(|f| *f = [0.0; 3]);
         s.body_contacts.iter_mut().for_each(|c| *c = 0);
+        s.body_ground_contacts.iter_mut().for_each(|c| *c = 0);
         let contacts = self.data.contact();
         s.ncon = contacts.len();
         for (id, c) in contacts.iter().enumerate() {
@@ -281,6 +282,13 @@ impl RobotSim {
             }
             s.body_contacts[b1] = s.body_contacts[b1].saturating_add(1);
             s.body_contacts[b2] = s.body_contacts[b2].saturating_add(1);
+            // The terrain (plane or height field) belongs to the world body 0.
+            if b1 == 0 {
+                s.body_ground_contacts[b2] = s.body_ground_contacts[b2].saturating_add(1);
+            }
+            if b2 == 0 {
+                s.body_ground_contacts[b1] = s.body_ground_contacts[b1].saturating_add(1);
+            }
         }
         s.body_force[0] = [0.0; 3];
         s.body_contacts[0] = 0;

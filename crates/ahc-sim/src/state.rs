@@ -48,8 +48,10 @@ pub struct RobotState {
     pub feet_force: [[f64; 3]; 2],
     /// Contact force on each body, world frame [N], by body id (index 0, the world, stays 0).
     pub body_force: Vec<[f64; 3]>,
-    /// Number of contacts touching each body, by body id.
+    /// Number of contacts touching each body, by body id (with the ground or another body).
     pub body_contacts: Vec<u16>,
+    /// Of `body_contacts`, those with the ground (the world body), by body id.
+    pub body_ground_contacts: Vec<u16>,
     /// Number of contacts in the scene.
     pub ncon: usize,
 }
@@ -61,6 +63,7 @@ impl RobotState {
             gravity: [0.0, 0.0, -1.0],
             body_force: vec![[0.0; 3]; nbody],
             body_contacts: vec![0; nbody],
+            body_ground_contacts: vec![0; nbody],
             ..Self::default()
         }
     }

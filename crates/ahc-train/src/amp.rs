@@ -92,7 +92,13 @@ pub struct Amp {
 }
 
 impl Amp {
-    pub fn new(cfg: AmpConfig, net: &NetConfig, clips: Vec<MotionClip>) -> Result<Self, String> {
+    /// The discriminator's weights are drawn from `seed` (burn's global generator is not used).
+    pub fn new(
+        cfg: AmpConfig,
+        net: &NetConfig,
+        clips: Vec<MotionClip>,
+        seed: u64,
+    ) -> Result<Self, String> {
         let clips: Vec<MotionClip> = clips
             .into_iter()
             .filter(|c| c.name.starts_with(&cfg.clip_prefix))
@@ -105,7 +111,10 @@ impl Amp {
         }
         let data = MotionDataset::at_policy_rate(clips).map_err(|e| e.to_string())?;
         let dev = ahc_nn::autodiff_device();
-        let disc = Discriminator::new(net, AMP_WINDOW * NUM_JOINTS, &dev);
+        let disc = ahc_nn::flat::seeded_init(
+            Discriminator::new(net, AMP_WINDOW * NUM_JOINTS, &dev),
+            crate::init_seed(seed, "discriminator"),
+        );
         Ok(Self {
             scorer: disc.valid(),
             disc: Some(disc),
@@ -126,26 +135,12 @@ impl Amp {
 
     /// The discriminator optimizer's state, for checkpoints.
     pub fn optimizer_bytes(&self) -> Result<Vec<u8>, String> {
-        let bytes = self
-            .optim
-            .into_bytes()
-            .map_err(|e| format!("saving the discriminator optimizer: {e:?}"))?;
-        Ok(bytes.to_vec())
+        ahc_nn::optim_state::to_bytes(&self.optim)
     }
 
     /// Restores the discriminator optimizer's state from a checkpoint file.
     pub fn load_optimizer(&mut self, path: &std::path::Path) -> Result<(), String> {
-        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let fresh = std::mem::replace(&mut self.optim, AdamConfig::new().init());
-        self.optim = fresh
-            .from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-            .map_err(|e| {
-                format!(
-                    "{}: not a discriminator optimizer state: {e:?}",
-                    path.display()
-                )
-            })?;
-        Ok(())
+        ahc_nn::optim_state::load(&mut self.optim, path)
     }
 
     /// Scores windows `[B, 100]` with the current discriminator (no autodiff).
@@ -376,6 +371,7 @@ mod tests {
             cfg,
             &NetConfig::cpu(),
             ahc_motion::default_library(ahc_motion::LAFAN_FPS),
+            0,
         )
         .unwrap();
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
@@ -411,7 +407,7 @@ mod tests {
             clip_prefix: "dance".into(),
             ..AmpConfig::default()
         };
-        let err = Amp::new(cfg, &NetConfig::cpu(), ahc_motion::default_library(30.0))
+        let err = Amp::new(cfg, &NetConfig::cpu(), ahc_motion::default_library(30.0), 0)
             .err()
             .unwrap();
         assert!(err.contains("dance"), "{err}");

@@ -25,7 +25,7 @@ use ahc_run::checkpoints::Checkpoints;
 use ahc_run::metrics::Metrics;
 use ahc_run::progress::Progress;
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::GradientsParams;
 use rand::Rng;
 use rand::seq::SliceRandom;
 
@@ -118,7 +118,7 @@ pub fn distill(
     let teacher_w = pools[0].actor_obs_dim();
     let student_w = pools[0].history_dim() + pools[0].env.obs_dim();
     let a = ahc_sim::NUM_JOINTS;
-    let mut student = Student::new(&cfg.net, student_w, a, cfg.max_grad_norm);
+    let mut student = Student::new(&cfg.net, student_w, a, cfg.max_grad_norm, cfg.seed);
     let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
@@ -360,11 +360,7 @@ pub fn save_student(student: &Student, ckpts: &Checkpoints, iteration: u64) -> R
                 ),
                 (
                     "optimizer.bpk",
-                    student
-                        .optim
-                        .into_bytes()
-                        .map_err(|e| format!("saving the optimizer state: {e:?}"))?
-                        .to_vec(),
+                    ahc_nn::optim_state::to_bytes(&student.optim)?,
                 ),
                 ("student_norm.json", norm_bytes(&student.norm)),
                 ("iteration.txt", iteration.to_string().into_bytes()),
@@ -383,16 +379,7 @@ pub fn load_student(student: &mut Student, dir: &Path) -> Result<(), String> {
         Some(ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| e.to_string())?);
     let opt_path = dir.join("optimizer.bpk");
     if opt_path.exists() {
-        let opt = std::fs::read(&opt_path).map_err(|e| format!("{}: {e}", opt_path.display()))?;
-        let fresh = std::mem::replace(&mut student.optim, AdamConfig::new().init());
-        student.optim = fresh
-            .from_bytes(burn::tensor::Bytes::from_bytes_vec(opt))
-            .map_err(|e| {
-                format!(
-                    "{}: not this model's optimizer state: {e:?}",
-                    opt_path.display()
-                )
-            })?;
+        ahc_nn::optim_state::load(&mut student.optim, &opt_path)?;
     }
     student.norm = read_norm(dir, "student_norm.json", student.input_dim)?;
     student.invalidate();

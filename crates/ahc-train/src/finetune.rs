@@ -26,7 +26,6 @@ use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
 use ahc_run::metrics::Metrics;
 use ahc_run::progress::Progress;
-use burn::optim::AdamConfig;
 
 use crate::amp::{Amp, AmpEnv};
 use crate::finetune_config::FinetuneConfig;
@@ -129,26 +128,7 @@ fn read(path: &Path) -> Result<Vec<u8>, String> {
     std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn load_optim(optim: &mut burn::optim::ModuleOptimizer, path: &Path) -> Result<(), String> {
-    let bytes = read(path)?;
-    let fresh = std::mem::replace(optim, AdamConfig::new().init());
-    *optim = fresh
-        .from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-        .map_err(|e| {
-            format!(
-                "{}: not this model's optimizer state: {e:?}",
-                path.display()
-            )
-        })?;
-    Ok(())
-}
-
-fn optim_bytes(optim: &burn::optim::ModuleOptimizer) -> Result<Vec<u8>, String> {
-    Ok(optim
-        .into_bytes()
-        .map_err(|e| format!("saving an optimizer state: {e:?}"))?
-        .to_vec())
-}
+use ahc_nn::optim_state::{load as load_optim, to_bytes as optim_bytes};
 
 fn worker(
     cfg: &FinetuneConfig,
@@ -192,11 +172,8 @@ fn worker(
     let teacher_env = TeacherEnv::new(vec_env);
     let student_dim = teacher_env.history_dim() + teacher_env.env.obs_dim();
     let clips = ahc_motion::default_library(ahc_motion::LAFAN_FPS);
-    let mut amp = Amp::new(amp_cfg, &cfg.net, clips)?;
     // Seeded, not burn's process-global RNG: threads and MPI ranks start alike.
-    let disc = amp.disc.take().expect("discriminator present");
-    amp.disc = Some(ahc_nn::flat::seeded_init(disc, seed ^ 0xd15c));
-    amp.refresh_scorer();
+    let amp = Amp::new(amp_cfg, &cfg.net, clips, seed)?;
     let amp_env = AmpEnv::new(teacher_env, amp)?;
     let groups = amp_env.group_names().len();
     let weights = if task == 1 && !cfg.recover_group_weights.is_empty() {
@@ -218,7 +195,13 @@ fn worker(
 
     // The shared actor: the student (or this run's newest checkpoint when resuming).
     let dev = ahc_nn::autodiff_device();
-    let actor = MoeActor::new(&cfg.student_net, student_dim, ahc_sim::NUM_JOINTS, &dev);
+    // Ids from the parameters' paths: the actor's Adam state is keyed by them (resume).
+    let actor = ahc_nn::flat::path_ids(MoeActor::new(
+        &cfg.student_net,
+        student_dim,
+        ahc_sim::NUM_JOINTS,
+        &dev,
+    ));
     let actor_dir = if start > 0 {
         checkpoint_at(&Checkpoints::new(out, 0), start)?
     } else {

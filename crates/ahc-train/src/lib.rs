@@ -32,3 +32,11 @@ pub mod teacher_ac;
 pub mod teacher_policy;
 pub mod teacher_run;
 pub mod tensors;
+
+/// The seed of one network's initial weights (`"teacher"`, `"student"`, `"discriminator"`),
+/// derived from the run's seed through its own named stream: the same run seed gives the same
+/// initial weights, and each network draws independently of the others.
+pub fn init_seed(seed: u64, network: &str) -> u64 {
+    use rand::Rng;
+    ahc_sim::rng::stream(seed, 0, &format!("init/{network}")).random()
+}

@@ -36,10 +36,21 @@ pub struct Student {
 }
 
 impl Student {
-    pub fn new(net: &NetConfig, input_dim: usize, action_dim: usize, max_grad_norm: f32) -> Self {
+    /// The weights are drawn from `seed` (burn's global generator is not used).
+    pub fn new(
+        net: &NetConfig,
+        input_dim: usize,
+        action_dim: usize,
+        max_grad_norm: f32,
+        seed: u64,
+    ) -> Self {
         let device = ahc_nn::autodiff_device();
+        let model = ahc_nn::flat::seeded_init(
+            MoeActor::new(net, input_dim, action_dim, &device),
+            crate::init_seed(seed, "student"),
+        );
         Self {
-            model: Some(MoeActor::new(net, input_dim, action_dim, &device)),
+            model: Some(model),
             optim: AdamConfig::new()
                 .with_grad_clipping(Some(GradientClippingConfig::Norm(max_grad_norm)))
                 .init(),

@@ -51,7 +51,7 @@ pub struct TeacherAc {
     inference: Option<TeacherModel>,
 }
 
-/// Builds the teacher for an env with these widths.
+/// Builds the teacher for an env with these widths, its weights drawn from `seed`.
 pub fn teacher(
     net: &NetConfig,
     history_dim: usize,
@@ -60,12 +60,17 @@ pub fn teacher(
     action_dim: usize,
     groups: usize,
     max_grad_norm: f32,
+    seed: u64,
 ) -> TeacherAc {
     let device = ahc_nn::autodiff_device();
-    let model = TeacherModel {
-        actor: TeacherActor::new(net, history_dim, actor_in, action_dim, &device),
-        critics: Critics::new(net, critic_dim, groups, &device),
-    };
+    // Seeded from the run's seed, not burn's process-global generator: one seed, one run.
+    let model = ahc_nn::flat::seeded_init(
+        TeacherModel {
+            actor: TeacherActor::new(net, history_dim, actor_in, action_dim, &device),
+            critics: Critics::new(net, critic_dim, groups, &device),
+        },
+        crate::init_seed(seed, "teacher"),
+    );
     let optim = AdamConfig::new()
         .with_grad_clipping(Some(GradientClippingConfig::Norm(max_grad_norm)))
         .init();

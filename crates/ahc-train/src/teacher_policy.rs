@@ -54,6 +54,7 @@ impl TeacherPolicy {
             ahc_sim::NUM_JOINTS,
             probe.num_groups(),
             cfg.ppo.max_grad_norm,
+            cfg.seed,
         );
         let path = dir.join("model.safetensors");
         let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -17,7 +17,6 @@ use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
 use ahc_run::metrics::Metrics;
 use ahc_run::progress::Progress;
-use burn::optim::AdamConfig;
 use serde::{Deserialize, Serialize};
 
 use crate::amp::{Amp, AmpConfig, AmpEnv};
@@ -92,6 +91,8 @@ impl TrainConfig {
             Preset::Cpu => {
                 env.obs_noise.enabled = true;
                 let mut net = NetConfig::cpu();
+                let mut num_envs = 64;
+                let mut iterations = 300;
                 if task == TaskKind::Walk {
                     // rsl_rl's initial std 1.0 makes the paper's smoothness penalties (action
                     // rate and smoothness, joint acceleration, torque limits) about 30 times
@@ -99,13 +100,25 @@ impl TrainConfig {
                     // step and 64 envs learn nothing. Measured, 4 min on 2 cores: std 1.0 ->
                     // episodes of 43 steps, tracking 0.57; std 0.3 -> 63 steps, tracking 0.90.
                     net.init_std = 0.3;
+                    // The learning signal measured to work (docs/results, "standing"): no clip
+                    // at zero, a survival bonus worth more than the early penalties, the
+                    // paper's fixed learning rate (rsl_rl's KL rule held the rate near 1e-5 at
+                    // this std), 512 envs x 24 steps. Zero command, no dynamics randomization:
+                    // 95 % of episodes reach the 20 s time-out after 3.2e6 env steps.
+                    env.walk.only_positive_rewards = false;
+                    env.walk.scales.insert("alive".into(), 2.0);
+                    ppo.adaptive_lr = false;
+                    ppo.learning_rate = 1e-3;
+                    ppo.steps_per_env = 24;
+                    num_envs = 512;
+                    iterations = 2000; // 2.5e7 env steps
                 }
                 Self {
                     amp,
                     preset: "cpu".into(),
                     seed: 0,
-                    num_envs: 64,
-                    iterations: 300,
+                    num_envs,
+                    iterations,
                     checkpoint_every: 20,
                     keep_checkpoints: 3,
                     threads: 0,
@@ -212,7 +225,7 @@ pub fn train_until(
         teacher_env.env.privileged_dim(),
     );
     let clips = ahc_motion::default_library(ahc_motion::LAFAN_FPS);
-    let amp = Amp::new(cfg.amp.clone(), &cfg.net, clips)?;
+    let amp = Amp::new(cfg.amp.clone(), &cfg.net, clips, cfg.seed)?;
     let mut env = AmpEnv::new(teacher_env, amp)?;
     let groups = env.group_names();
     let terms = env.inner.env.terms();
@@ -224,6 +237,7 @@ pub fn train_until(
         env.action_dim(),
         groups.len(),
         cfg.ppo.max_grad_norm,
+        cfg.seed,
     );
     let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
     if start > 0 {
@@ -282,6 +296,18 @@ pub fn train_until(
         );
         row.insert("episode/divergences".into(), ep.divergences as f64);
         row.insert("episode/stood_share".into(), nan(ep.stood_share));
+        // How episodes ended, as shares of those that ended: time-outs (the walk target), and
+        // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
+        let share = |n: usize| nan(n as f64 / ep.count.max(1) as f64);
+        row.insert("episode/time_out_share".into(), share(ep.time_outs));
+        for reason in ahc_env::slot::Failure::ALL {
+            let n = ep
+                .failures_by_reason
+                .get(reason.name())
+                .copied()
+                .unwrap_or(0);
+            row.insert(format!("episode/end_{}", reason.name()), share(n));
+        }
         row.insert("amp/loss".into(), amp_st.loss);
         row.insert("amp/gradient_penalty".into(), amp_st.gradient_penalty);
         row.insert("amp/d_reference".into(), amp_st.d_reference);
@@ -291,6 +317,8 @@ pub fn train_until(
         row.insert("ppo/entropy".into(), st.entropy);
         row.insert("ppo/kl".into(), st.kl);
         row.insert("ppo/learning_rate".into(), st.learning_rate);
+        row.insert("ppo/learning_rate_min".into(), st.learning_rate_range[0]);
+        row.insert("ppo/learning_rate_max".into(), st.learning_rate_range[1]);
         row.insert(
             "ppo/action_std".into(),
             ac.action_std().iter().map(|v| f64::from(*v)).sum::<f64>() / 20.0,
@@ -344,13 +372,7 @@ fn save_checkpoint(
             iteration,
             &[
                 ("model.safetensors", weights),
-                (
-                    "optimizer.bpk",
-                    ac.optim
-                        .into_bytes()
-                        .map_err(|e| format!("saving the optimizer state: {e:?}"))?
-                        .to_vec(),
-                ),
+                ("optimizer.bpk", ahc_nn::optim_state::to_bytes(&ac.optim)?),
                 ("actor_norm.json", norm_bytes(&ac.actor_norm)),
                 ("critic_norm.json", norm_bytes(&ac.critic_norm)),
                 ("iteration.txt", iteration.to_string().into_bytes()),
@@ -375,17 +397,7 @@ pub fn load_checkpoint(ac: &mut TeacherAc, amp: &mut Amp, dir: &Path) -> Result<
     let model = ac.model.take().expect("model present");
     let model = ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| e.to_string())?;
     ac.model = Some(model);
-    let opt_path = dir.join("optimizer.bpk");
-    let opt = std::fs::read(&opt_path).map_err(|e| format!("{}: {e}", opt_path.display()))?;
-    let fresh = std::mem::replace(&mut ac.optim, AdamConfig::new().init());
-    ac.optim = fresh
-        .from_bytes(burn::tensor::Bytes::from_bytes_vec(opt))
-        .map_err(|e| {
-            format!(
-                "{}: not an optimizer state of this model: {e:?}",
-                opt_path.display()
-            )
-        })?;
+    ahc_nn::optim_state::load(&mut ac.optim, &dir.join("optimizer.bpk"))?;
     let disc_path = dir.join("discriminator.safetensors");
     let bytes = std::fs::read(&disc_path).map_err(|e| format!("{}: {e}", disc_path.display()))?;
     let disc = amp.disc.take().expect("discriminator present");

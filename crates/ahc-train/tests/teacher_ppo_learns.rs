@@ -154,6 +154,7 @@ fn ppo_with_the_burn_teacher_learns_point_mass_reaching() {
         2,
         1,
         cfg.max_grad_norm,
+        0,
     );
     let before = evaluate(&mut ac, 99);
     let mut ppo = Ppo::new(cfg, &env);

@@ -30,7 +30,7 @@
 //! | `collision` | `n_collision` (penalized bodies in contact) | -15.0 |
 //! | `feet_air_time` | `sum_feet (t_air,i - 0.5) I(first contact_i) I(\|cmd_xy\| > 0.1)` | 1.0 |
 //! | `stuck` | `I(\|v_xy\| <= 0.1) I(\|cmd_xy\| >= 0.2)` | -1.0 |
-//! | `alive` (not in the paper) | `1` | 0.0 (the cpu preset sets it) |
+//! | `alive` (not in the paper) | `1` | 0.0 (the cpu walk preset sets 2.0) |
 //!
 //! Where the paper is not explicit, these choices are made (each term's doc says more):
 //! - Velocity tracking, `ang_vel_xy`, `stuck`: base-frame velocities (legged_gym), compared with
