@@ -61,8 +61,7 @@ pub fn load(optim: &mut ModuleOptimizer, path: &Path) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use burn::module::Module;
-    use burn::optim::{GradientsParams, Optimizer};
+    use burn::optim::GradientsParams;
     use burn::prelude::*;
 
     use crate::flat::{flat_params, seeded_init};

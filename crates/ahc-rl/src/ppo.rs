@@ -116,6 +116,27 @@ pub struct Minibatch {
     pub old_values: Vec<f32>,
 }
 
+impl Minibatch {
+    /// Samples `rows` of this minibatch (contiguous), as a minibatch of their own.
+    pub fn rows(&self, rows: std::ops::Range<usize>) -> Minibatch {
+        let m = self.advantages.len();
+        let cut = |d: &[f32]| {
+            let w = d.len() / m;
+            d[rows.start * w..rows.end * w].to_vec()
+        };
+        Minibatch {
+            actor_obs: cut(&self.actor_obs),
+            critic_obs: cut(&self.critic_obs),
+            actions: cut(&self.actions),
+            old_log_prob: cut(&self.old_log_prob),
+            old_mean: cut(&self.old_mean),
+            advantages: cut(&self.advantages),
+            returns: cut(&self.returns),
+            old_values: cut(&self.old_values),
+        }
+    }
+}
+
 /// What one gradient step measured.
 #[derive(Clone, Debug, Default)]
 pub struct UpdateStats {

@@ -49,6 +49,10 @@ pub struct TeacherAc {
     rollout_log_std: Vec<f32>,
     /// Inference copy of the model for the rollout (no autodiff).
     inference: Option<TeacherModel>,
+    /// Each minibatch is cut into this many shards whose gradients are computed on as many
+    /// threads and summed into one Adam step (the same step as one shard up to float
+    /// rounding). A number of the config, not of the machine, so a run reproduces anywhere.
+    pub update_shards: usize,
 }
 
 /// Builds the teacher for an env with these widths, its weights drawn from `seed`.
@@ -88,6 +92,7 @@ pub fn teacher(
         device,
         rollout_log_std,
         inference: None,
+        update_shards: 1,
     }
 }
 
@@ -120,6 +125,58 @@ impl TeacherAc {
         let hist = x.clone().slice([0..rows, 0..self.history_dim]);
         let cur = x.slice([0..rows, self.history_dim..self.history_dim + self.actor_in]);
         m.actor.forward(hist, cur) // [rows, A]
+    }
+}
+
+impl TeacherAc {
+    /// The gradient of `weight` x the PPO loss of `mb` (normalized rows) and the loss's parts.
+    fn shard_gradient(
+        &self,
+        model: &TeacherModel,
+        mb: &Minibatch,
+        cfg: &PpoConfig,
+        weight: f32,
+    ) -> (GradientsParams, UpdateStats) {
+        let dev = self.device.clone();
+        let m_rows = mb.advantages.len();
+        let mean = self.actor_forward(model, &mb.actor_obs, m_rows, &dev); // [M, A]
+        let values = model
+            .critics
+            .forward(t2(&mb.critic_obs, m_rows, self.critic_dim, &dev)); // [M, G]
+        let (loss, stats) = ppo_loss(
+            mean,
+            model.actor.log_std(),
+            values,
+            mb,
+            cfg,
+            &self.rollout_log_std,
+        );
+        let loss = if weight == 1.0 {
+            loss
+        } else {
+            loss.mul_scalar(weight)
+        };
+        (GradientsParams::from_grads(loss.backward(), model), stats)
+    }
+}
+
+/// `stats` scaled by `w` (a shard's share of the minibatch).
+fn scale_stats(stats: &mut UpdateStats, w: f32) {
+    let w = f64::from(w);
+    stats.surrogate_loss *= w;
+    stats.entropy *= w;
+    stats.kl *= w;
+    stats.value_loss.iter_mut().for_each(|v| *v *= w);
+}
+
+/// `acc += w * stats`.
+fn add_stats(acc: &mut UpdateStats, stats: &UpdateStats, w: f32) {
+    let w = f64::from(w);
+    acc.surrogate_loss += w * stats.surrogate_loss;
+    acc.entropy += w * stats.entropy;
+    acc.kl += w * stats.kl;
+    for (a, b) in acc.value_loss.iter_mut().zip(&stats.value_loss) {
+        *a += w * b;
     }
 }
 
@@ -174,26 +231,66 @@ impl ActorCritic for TeacherAc {
     fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
         // The rollout is over: the next `act` takes a fresh inference copy.
         self.inference = None;
-        let dev = self.device.clone();
         let m_rows = mb.advantages.len();
-        let mut a = mb.actor_obs.clone();
-        self.actor_norm.normalize(&mut a);
-        let mut c = mb.critic_obs.clone();
-        self.critic_norm.normalize(&mut c);
+        let mut normalized = Minibatch::rows(mb, 0..m_rows);
+        self.actor_norm.normalize(&mut normalized.actor_obs);
+        self.critic_norm.normalize(&mut normalized.critic_obs);
         let model = self.model.take().expect("model present");
 
-        let mean = self.actor_forward(&model, &a, m_rows, &dev); // [M, A]
-        let values = model.critics.forward(t2(&c, m_rows, self.critic_dim, &dev)); // [M, G]
-        let (loss, stats) = ppo_loss(
-            mean,
-            model.actor.log_std(),
-            values,
-            mb,
-            cfg,
-            &self.rollout_log_std,
-        );
-        let grads = GradientsParams::from_grads(loss.backward(), &model);
-        let model = self.optim.step(lr, model, grads);
+        // Shard k's loss is the mean over its rows times rows_k / M, so the shards' gradients
+        // sum to the whole minibatch's.
+        let shards = self.update_shards.clamp(1, m_rows.max(1));
+        let bounds: Vec<std::ops::Range<usize>> = (0..shards)
+            .map(|k| k * m_rows / shards..(k + 1) * m_rows / shards)
+            .collect();
+        let (mut grads, stats) = if shards == 1 {
+            self.shard_gradient(&model, &normalized, cfg, 1.0)
+        } else {
+            let parts: Vec<(Minibatch, f32)> = bounds
+                .iter()
+                .map(|r| (normalized.rows(r.clone()), r.len() as f32 / m_rows as f32))
+                .collect();
+            let this = &*self;
+            // Each thread gets a copy with fresh parameter tensors: two backward passes through
+            // graphs that share parameter leaves (a plain clone) deadlock in burn's autodiff.
+            let flat = ahc_nn::flat::flat_params(&model);
+            let copies: Vec<TeacherModel> = parts[1..]
+                .iter()
+                .map(|_| {
+                    ahc_nn::flat::set_flat_params(model.clone(), &flat)
+                        .expect("one model, one parameter count")
+                })
+                .collect();
+            let (first, others) = std::thread::scope(|s| {
+                let handles: Vec<_> = parts[1..]
+                    .iter()
+                    .zip(copies)
+                    .map(|((part, w), copy)| {
+                        s.spawn(move || {
+                            let (g, st) = this.shard_gradient(&copy, part, cfg, *w);
+                            (ahc_nn::flat::flat_grads(&copy, &g), st)
+                        })
+                    })
+                    .collect();
+                let first = this.shard_gradient(&model, &parts[0].0, cfg, parts[0].1);
+                let others: Vec<(Vec<f32>, UpdateStats)> = handles
+                    .into_iter()
+                    .map(|h| h.join().expect("an update shard's thread panicked"))
+                    .collect();
+                (first, others)
+            });
+            let (mut grads, mut stats) = first;
+            let mut sum = ahc_nn::flat::flat_grads(&model, &grads);
+            scale_stats(&mut stats, parts[0].1);
+            for ((g, st), (_, w)) in others.into_iter().zip(&parts[1..]) {
+                sum.iter_mut().zip(&g).for_each(|(a, b)| *a += b);
+                add_stats(&mut stats, &st, *w);
+            }
+            ahc_nn::flat::set_flat_grads(&model, &mut grads, &sum)
+                .expect("one model, one parameter count");
+            (grads, stats)
+        };
+        let model = self.optim.step(lr, model, std::mem::take(&mut grads));
         self.model = Some(model);
         stats
     }

@@ -39,10 +39,19 @@ pub struct TrainConfig {
     pub keep_checkpoints: usize,
     /// Simulation threads (0 = one per core).
     pub threads: usize,
+    /// Shards of each PPO minibatch whose gradients are computed on parallel threads and summed
+    /// into one Adam step (1 = one thread). A number of the config, not of the machine: the
+    /// same value gives the same run anywhere; another value changes it by float rounding.
+    #[serde(default = "default_update_shards")]
+    pub update_shards: usize,
     pub env: EnvConfig,
     pub ppo: PpoConfig,
     pub net: NetConfig,
     pub amp: AmpConfig,
+}
+
+fn default_update_shards() -> usize {
+    2
 }
 
 /// The named presets.
@@ -84,6 +93,7 @@ impl TrainConfig {
                 checkpoint_every: 100,
                 keep_checkpoints: 5,
                 threads: 0,
+                update_shards: default_update_shards(),
                 env,
                 ppo,
                 net: NetConfig::paper(),
@@ -122,6 +132,7 @@ impl TrainConfig {
                     checkpoint_every: 20,
                     keep_checkpoints: 3,
                     threads: 0,
+                    update_shards: default_update_shards(),
                     env,
                     ppo,
                     net,
@@ -134,8 +145,14 @@ impl TrainConfig {
         self.env.validate().map_err(|e| e.to_string())?;
         self.ppo.validate()?;
         self.net.validate().map_err(|e| e.to_string())?;
-        if self.num_envs == 0 || self.iterations == 0 || self.checkpoint_every == 0 {
-            return Err("num_envs, iterations and checkpoint_every must be >= 1".into());
+        if self.num_envs == 0
+            || self.iterations == 0
+            || self.checkpoint_every == 0
+            || self.update_shards == 0
+        {
+            return Err(
+                "num_envs, iterations, checkpoint_every and update_shards must be >= 1".into(),
+            );
         }
         if !(self.num_envs * self.ppo.steps_per_env).is_multiple_of(self.ppo.minibatches) {
             return Err(format!(
@@ -239,6 +256,7 @@ pub fn train_until(
         cfg.ppo.max_grad_norm,
         cfg.seed,
     );
+    ac.update_shards = cfg.update_shards;
     let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
