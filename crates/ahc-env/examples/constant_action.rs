@@ -9,28 +9,9 @@ use ahc_env::{EnvConfig, TaskKind, VecEnv};
 
 fn main() {
     let mut cfg = EnvConfig::for_task(TaskKind::Walk);
-    let r = &mut cfg.randomization;
-    for u in [
-        &mut r.restitution,
-        &mut r.friction,
-        &mut r.com_offset,
-        &mut r.payload,
-        &mut r.link_mass,
-        &mut r.kp,
-        &mut r.kd,
-        &mut r.actuation_offset,
-        &mut r.motor_strength,
-        &mut r.action_delay_ms,
-        &mut r.init_joint_scale,
-        &mut r.init_joint_offset,
-    ] {
-        u.enabled = false;
-    }
+    cfg.randomization.set_all(false);
     cfg.obs_noise.enabled = false;
-    cfg.command.vx = [0.0, 0.0];
-    cfg.command.vy = [0.0, 0.0];
-    cfg.command.wz = [0.0, 0.0];
-    cfg.command.standing_share = 1.0;
+    cfg.command = ahc_env::command::CommandConfig::zero();
     let values = [-1.0f32, -0.5, 0.0, 0.5, 1.0];
     // Paper order: per leg hip pitch 0, knee 3, ankle pitch 4 (left), +6 for the right leg.
     let mut combos = Vec::new();

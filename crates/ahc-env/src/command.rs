@@ -39,6 +39,17 @@ impl Default for CommandConfig {
 }
 
 impl CommandConfig {
+    /// Every command zero (standing still), never resampled to anything else.
+    pub fn zero() -> Self {
+        Self {
+            vx: [0.0, 0.0],
+            vy: [0.0, 0.0],
+            wz: [0.0, 0.0],
+            standing_share: 1.0,
+            ..Self::default()
+        }
+    }
+
     pub fn validate(&self) -> Result<(), EnvError> {
         for (name, r) in [
             ("command.vx", self.vx),

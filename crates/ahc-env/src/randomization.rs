@@ -93,6 +93,28 @@ pub struct RandomizationConfig {
     pub push: PushConfig,
 }
 
+impl RandomizationConfig {
+    /// Switches every term of the table on or off (pushes keep their own switch).
+    pub fn set_all(&mut self, enabled: bool) {
+        for u in [
+            &mut self.restitution,
+            &mut self.friction,
+            &mut self.com_offset,
+            &mut self.payload,
+            &mut self.link_mass,
+            &mut self.kp,
+            &mut self.kd,
+            &mut self.actuation_offset,
+            &mut self.motor_strength,
+            &mut self.action_delay_ms,
+            &mut self.init_joint_scale,
+            &mut self.init_joint_offset,
+        ] {
+            u.enabled = enabled;
+        }
+    }
+}
+
 impl Default for RandomizationConfig {
     fn default() -> Self {
         Self {
