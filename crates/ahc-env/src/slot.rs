@@ -406,17 +406,18 @@ impl Slot {
             TaskKind::Walk => {
                 let w = &sh.cfg.walk;
                 let touches = |counts: &[u16]| sh.terminate_bodies.iter().any(|&b| counts[b] > 0);
-                let self_contact = sh
-                    .terminate_bodies
-                    .iter()
-                    .any(|&b| s.body_contacts[b] > s.body_ground_contacts[b]);
                 if ctx.base_height < w.min_base_height {
                     Some(Failure::BaseHeight)
                 } else if s.gravity[2] > w.max_gravity_z {
                     Some(Failure::Tilt)
                 } else if touches(&s.body_ground_contacts) {
                     Some(Failure::GroundContact)
-                } else if w.terminate_on_self_contact && self_contact {
+                } else if w.terminate_on_self_contact
+                    && sh
+                        .terminate_bodies
+                        .iter()
+                        .any(|&b| s.body_contacts[b] > s.body_ground_contacts[b])
+                {
                     Some(Failure::SelfContact)
                 } else {
                     None
