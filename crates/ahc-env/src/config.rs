@@ -94,15 +94,16 @@ impl Default for WalkConfig {
     }
 }
 
-/// HoST's upward-force curriculum: an upward force on the base while the robot is rising,
-/// lowered whenever the resetting envs' mean head height passes a threshold.
+/// HoST's upward-force curriculum: an upward force on the base while the robot is rising. Each
+/// env has its own force; when the mean final head height of the envs resetting in one step
+/// passes `head_height`, each of those envs loses `step` newtons.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ForceCurriculum {
     pub enabled: bool,
     /// Initial force as a share of the robot's weight.
     pub initial_share: f64,
-    /// Decrease per update [N].
+    /// Decrease per qualifying reset of an env [N].
     pub step: f64,
     /// Mean head height of resetting envs [m] that triggers a decrease.
     pub head_height: f64,

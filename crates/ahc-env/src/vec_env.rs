@@ -64,12 +64,16 @@ pub struct EpisodeStats {
 
 /// The curricula's state, saved with a checkpoint so that a resumed run goes on where it
 /// stopped instead of starting over with the full force or the narrow ranges.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CurriculumState {
     /// Share of each randomization range drawn from, in [0, 1].
     pub randomization_level: f64,
-    /// The force curriculum's upward force [N].
+    /// The force curriculum's upward force [N], mean over the envs (what the metrics log).
     pub lift_force: f64,
+    /// Each env's upward force [N] (`[num_envs]`; HoST keeps one per env). Empty in files
+    /// written before forces were per env: `lift_force` then applies to every env.
+    #[serde(default)]
+    pub lift_forces: Vec<f64>,
 }
 
 /// N environments of one task.
@@ -87,7 +91,6 @@ pub struct VecEnv {
     pub terminated: Vec<bool>,
     pub truncated: Vec<bool>,
     finished: Vec<FinishedEpisode>,
-    lift_force: f64,
     randomization_level: f64,
     /// Successes and episodes of the randomization curriculum's current window.
     window: (usize, usize),
@@ -206,7 +209,11 @@ impl VecEnv {
                 _ => [0.0; 3],
             }
         };
-        let make = |i: usize| Slot::new(i, &shared, origin(i));
+        let make = |i: usize| {
+            let mut slot = Slot::new(i, &shared, origin(i));
+            slot.lift_force = lift_force;
+            slot
+        };
         let slots = match &pool {
             Some(p) => p.install(|| (0..num_envs).into_par_iter().map(make).collect()),
             None => (0..num_envs).map(make).collect(),
@@ -224,7 +231,6 @@ impl VecEnv {
             terminated: vec![false; num_envs],
             truncated: vec![false; num_envs],
             finished: Vec::new(),
-            lift_force,
             randomization_level,
             window: (0, 0),
             steps: 0,
@@ -368,9 +374,9 @@ impl VecEnv {
         Ok(())
     }
 
-    /// Current upward force of the force curriculum [N].
+    /// The force curriculum's upward force [N], mean over the envs (each env has its own).
     pub fn lift_force(&self) -> f64 {
-        self.lift_force
+        self.slots.iter().map(|s| s.lift_force).sum::<f64>() / self.slots.len() as f64
     }
 
     /// Mean terrain level (grid scene).
@@ -388,13 +394,11 @@ impl VecEnv {
                 n * NUM_JOINTS
             )));
         }
-        let lift = self.lift_force;
         let sh = &self.shared;
         let step = |s: &mut Slot| {
             if s.halted {
                 return;
             }
-            s.lift_force = lift;
             s.step(
                 sh,
                 &actions[s.index * NUM_JOINTS..(s.index + 1) * NUM_JOINTS],
@@ -472,21 +476,24 @@ impl VecEnv {
                 self.slots[i].origin = t.env_origin(cur.level(i), cur.column(i)).map(f64::from);
             }
         }
+        // HoST's rule: when the mean final head height of the envs resetting this step passes
+        // the threshold, those envs (and only those) lose `step` newtons of their own force.
         let fc = &cfg.recover.force_curriculum;
-        if self.lift_force > 0.0 {
-            let mean_head = done
-                .iter()
-                .map(|&i| {
-                    self.slots[i]
-                        .finished
-                        .as_ref()
-                        .expect("done")
-                        .final_head_height
-                })
-                .sum::<f64>()
-                / done.len() as f64;
-            if mean_head > fc.head_height {
-                self.lift_force = (self.lift_force - fc.step).max(0.0);
+        let mean_head = done
+            .iter()
+            .map(|&i| {
+                self.slots[i]
+                    .finished
+                    .as_ref()
+                    .expect("done")
+                    .final_head_height
+            })
+            .sum::<f64>()
+            / done.len() as f64;
+        if mean_head > fc.head_height {
+            for &i in &done {
+                let f = &mut self.slots[i].lift_force;
+                *f = (*f - fc.step).max(0.0);
             }
         }
         self.update_randomization_level(&done);
@@ -535,15 +542,35 @@ impl VecEnv {
     pub fn curriculum_state(&self) -> CurriculumState {
         CurriculumState {
             randomization_level: self.randomization_level,
-            lift_force: self.lift_force,
+            lift_force: self.lift_force(),
+            lift_forces: self.slots.iter().map(|s| s.lift_force).collect(),
         }
     }
 
     /// Restores a saved curriculum state (a resumed run); the next resets use it.
     pub fn restore_curriculum(&mut self, state: CurriculumState) -> Result<(), EnvError> {
-        if !(0.0..=1.0).contains(&state.randomization_level) || !(state.lift_force >= 0.0) {
+        let n = self.slots.len();
+        if !(0.0..=1.0).contains(&state.randomization_level) {
             return Err(EnvError::Argument(format!(
-                "curriculum state {state:?}: the level must lie in [0, 1] and the force be >= 0"
+                "curriculum state: randomization_level {} must lie in [0, 1]",
+                state.randomization_level
+            )));
+        }
+        let forces = if state.lift_forces.is_empty() {
+            vec![state.lift_force; n]
+        } else {
+            state.lift_forces
+        };
+        if forces.len() != n {
+            return Err(EnvError::Argument(format!(
+                "curriculum state: lift_forces has {} values for {n} envs (a checkpoint of a run \
+                 with another num_envs)",
+                forces.len()
+            )));
+        }
+        if let Some(f) = forces.iter().find(|f| !(**f >= 0.0)) {
+            return Err(EnvError::Argument(format!(
+                "curriculum state: a lift force of {f} N (forces must be >= 0)"
             )));
         }
         if self.shared.cfg.randomization.curriculum.enabled {
@@ -551,7 +578,9 @@ impl VecEnv {
         }
         let cfg = &self.shared.cfg;
         if cfg.task == TaskKind::Recover && cfg.recover.force_curriculum.enabled {
-            self.lift_force = state.lift_force;
+            for (s, f) in self.slots.iter_mut().zip(forces) {
+                s.lift_force = f;
+            }
         }
         Ok(())
     }

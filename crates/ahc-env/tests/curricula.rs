@@ -132,10 +132,20 @@ fn the_level_rises_while_episodes_succeed_and_the_ranges_follow_it() {
         fresh
             .restore_curriculum(CurriculumState {
                 randomization_level: 2.0,
-                lift_force: 0.0
+                lift_force: 0.0,
+                lift_forces: vec![],
             })
             .is_err()
     );
+    let err = fresh
+        .restore_curriculum(CurriculumState {
+            randomization_level: 0.5,
+            lift_force: 10.0,
+            lift_forces: vec![10.0; n + 1],
+        })
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("lift_forces has"), "{err}");
 }
 
 #[test]

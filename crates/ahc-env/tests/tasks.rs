@@ -272,6 +272,21 @@ fn force_curriculum_lifts_only_rising_robots_and_decays() {
         env.lift_force(),
         f0 - 20.0
     );
+
+    // Forces are per env (HoST): a restored state with one env at zero lifts only the other;
+    // a file from before per-env forces (one scalar) gives every env that force.
+    let mut state = env.curriculum_state();
+    assert_eq!(state.lift_forces.len(), 2);
+    state.lift_forces = vec![f0, 0.0];
+    env.restore_curriculum(state).unwrap();
+    assert!((env.lift_force() - f0 / 2.0).abs() < 1e-9);
+    env.step(&[0.0; 40]).unwrap();
+    assert_eq!(env.slots()[0].sim.data().xfrc_applied()[pelvis][2], f0);
+    assert_eq!(env.slots()[1].sim.data().xfrc_applied()[pelvis][2], 0.0);
+    let old: ahc_env::vec_env::CurriculumState =
+        toml::from_str("randomization_level = 0.0\nlift_force = 55.0").unwrap();
+    env.restore_curriculum(old).unwrap();
+    assert!(env.slots().iter().all(|s| s.lift_force == 55.0));
 }
 
 #[test]
