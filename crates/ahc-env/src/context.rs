@@ -34,7 +34,7 @@ pub struct RobotInfo {
 }
 
 /// Foot contact bookkeeping, updated by the environment before the terms run.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FeetState {
     /// Foot touches the ground this step (vertical force above the threshold).
     pub contact: [bool; 2],

@@ -5,7 +5,7 @@
 //! with its first observation, so a fresh episode never sees the previous one's.
 
 /// A ring of the last `len` observations of one env.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct History {
     len: usize,
     dim: usize,

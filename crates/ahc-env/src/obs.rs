@@ -142,7 +142,7 @@ pub fn write_proprio(
 }
 
 /// What the privileged observation reports about the episode's randomization.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PrivilegedInfo {
     pub friction: f64,
     pub kp_scale: [f64; NUM_JOINTS],

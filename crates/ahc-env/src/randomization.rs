@@ -210,7 +210,7 @@ impl Default for RandomizationConfig {
 }
 
 /// What one episode got.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRandomization {
     pub physics: PhysicsParams,
     /// Whether `physics` differs from the shared model (then the env needs its own copy).

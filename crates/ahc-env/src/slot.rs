@@ -127,6 +127,40 @@ impl Shared {
     }
 }
 
+/// Everything of a [`Slot`] that changes while it runs ([`Slot::snapshot`]); the fields
+/// mirror the slot's.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SlotSnapshot {
+    sim: ahc_sim::SimSnapshot,
+    rng: SimRng,
+    command: [f64; 3],
+    command_timer: f64,
+    push_timer: f64,
+    action: Vec<f64>,
+    last_action: Vec<f64>,
+    last_last_action: Vec<f64>,
+    feet: FeetState,
+    steps: usize,
+    unactuated_steps: usize,
+    origin: [f64; 3],
+    start_xy: [f64; 2],
+    randomization: Option<EpisodeRandomization>,
+    privileged_info: PrivilegedInfo,
+    history: History,
+    obs: Vec<f32>,
+    privileged: Vec<f32>,
+    term_values: Vec<f64>,
+    rewards: Vec<f64>,
+    term_sums: Vec<f64>,
+    group_sums: Vec<f64>,
+    terminated: bool,
+    truncated: bool,
+    lift_force: f64,
+    step_budget: usize,
+    shortened: bool,
+    halted: bool,
+}
+
 pub struct Slot {
     pub index: usize,
     pub sim: RobotSim,
@@ -245,11 +279,7 @@ impl Slot {
         self.sim
             .set_delay_substeps(r.delay_substeps)
             .expect("validated delay range");
-        if r.needs_model_copy {
-            let m = physics::apply(&sh.g1.model, &sh.g1.layout, &r.physics)
-                .expect("validated physics ranges");
-            self.sim.set_model(Arc::new(m));
-        }
+        self.install_model(sh, &r);
         self.privileged_info = PrivilegedInfo {
             friction: r.physics.friction,
             kp_scale: r.kp_scale,
@@ -327,6 +357,114 @@ impl Slot {
         self.group_sums.iter_mut().for_each(|v| *v = 0.0);
         self.write_obs(sh);
         self.history.reset(&self.obs);
+    }
+
+    /// Gives the sim the model of randomization `r`: its own copy when the physics differ
+    /// from the shared model, else the shared one (not an earlier episode's copy).
+    fn install_model(&mut self, sh: &Shared, r: &EpisodeRandomization) {
+        if r.needs_model_copy {
+            let m = physics::apply(&sh.g1.model, &sh.g1.layout, &r.physics)
+                .expect("validated physics ranges");
+            self.sim.set_model(Arc::new(m));
+        } else if !std::ptr::eq(self.sim.model(), &*sh.g1.model) {
+            self.sim.set_model(sh.g1.model.clone());
+        }
+    }
+
+    /// The slot's state to save (a checkpoint of a run that resumes bit for bit).
+    pub fn snapshot(&self) -> SlotSnapshot {
+        SlotSnapshot {
+            sim: self.sim.snapshot(),
+            rng: self.rng.clone(),
+            command: self.command,
+            command_timer: self.command_timer,
+            push_timer: self.push_timer,
+            action: self.action.to_vec(),
+            last_action: self.last_action.to_vec(),
+            last_last_action: self.last_last_action.to_vec(),
+            feet: self.feet.clone(),
+            steps: self.steps,
+            unactuated_steps: self.unactuated_steps,
+            origin: self.origin,
+            start_xy: self.start_xy,
+            randomization: self.randomization.clone(),
+            privileged_info: self.privileged_info.clone(),
+            history: self.history.clone(),
+            obs: self.obs.to_vec(),
+            privileged: self.privileged.to_vec(),
+            term_values: self.term_values.clone(),
+            rewards: self.rewards.clone(),
+            term_sums: self.term_sums.clone(),
+            group_sums: self.group_sums.clone(),
+            terminated: self.terminated,
+            truncated: self.truncated,
+            lift_force: self.lift_force,
+            step_budget: self.step_budget,
+            shortened: self.shortened,
+            halted: self.halted,
+        }
+    }
+
+    /// Puts back a [`Self::snapshot`] taken between steps (no finished episode pending), the
+    /// randomized model copy included.
+    pub fn restore(&mut self, sh: &Shared, s: SlotSnapshot) -> Result<(), String> {
+        let fits = |name: &str, len: usize, want: usize| {
+            if len == want {
+                Ok(())
+            } else {
+                Err(format!("{name} has {len} values, expected {want}"))
+            }
+        };
+        fits("action", s.action.len(), NUM_JOINTS)?;
+        fits("last_action", s.last_action.len(), NUM_JOINTS)?;
+        fits("last_last_action", s.last_last_action.len(), NUM_JOINTS)?;
+        fits("obs", s.obs.len(), PROPRIO_DIM)?;
+        fits("privileged", s.privileged.len(), PRIVILEGED_DIM)?;
+        fits("term_values", s.term_values.len(), self.term_values.len())?;
+        fits("term_sums", s.term_sums.len(), self.term_sums.len())?;
+        fits("rewards", s.rewards.len(), self.rewards.len())?;
+        fits("group_sums", s.group_sums.len(), self.group_sums.len())?;
+        if s.history.len() != self.history.len() {
+            return Err(format!(
+                "history of {} steps, the config has {}",
+                s.history.len(),
+                self.history.len()
+            ));
+        }
+        match &s.randomization {
+            Some(r) => self.install_model(sh, r),
+            None => return Err("no episode randomization (saved before a reset?)".into()),
+        }
+        self.sim.restore(&s.sim).map_err(|e| e.to_string())?;
+        self.rng = s.rng;
+        self.command = s.command;
+        self.command_timer = s.command_timer;
+        self.push_timer = s.push_timer;
+        self.action.copy_from_slice(&s.action);
+        self.last_action.copy_from_slice(&s.last_action);
+        self.last_last_action.copy_from_slice(&s.last_last_action);
+        self.feet = s.feet;
+        self.steps = s.steps;
+        self.unactuated_steps = s.unactuated_steps;
+        self.origin = s.origin;
+        self.start_xy = s.start_xy;
+        self.randomization = s.randomization;
+        self.privileged_info = s.privileged_info;
+        self.history = s.history;
+        self.obs.copy_from_slice(&s.obs);
+        self.privileged.copy_from_slice(&s.privileged);
+        self.term_values = s.term_values;
+        self.rewards = s.rewards;
+        self.term_sums = s.term_sums;
+        self.group_sums = s.group_sums;
+        self.terminated = s.terminated;
+        self.truncated = s.truncated;
+        self.finished = None;
+        self.lift_force = s.lift_force;
+        self.step_budget = s.step_budget;
+        self.shortened = s.shortened;
+        self.halted = s.halted;
+        Ok(())
     }
 
     /// One policy step with `action` (paper order, policy units). Fills rewards, flags and the

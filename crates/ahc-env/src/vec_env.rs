@@ -33,11 +33,11 @@ use crate::config::{EnvConfig, SceneKind, TaskKind};
 use crate::context::RobotInfo;
 use crate::error::EnvError;
 use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
-use crate::slot::{EpisodeEnd, Failure, FinishedEpisode, Shared, Slot};
+use crate::slot::{EpisodeEnd, Failure, FinishedEpisode, Shared, Slot, SlotSnapshot};
 use crate::term_set::TermSet;
 
 /// Means over the episodes that finished since the last drain.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct EpisodeStats {
     pub count: usize,
     /// Mean episode sum of each term, by term name.
@@ -74,6 +74,18 @@ pub struct CurriculumState {
     /// written before forces were per env: `lift_force` then applies to every env.
     #[serde(default)]
     pub lift_forces: Vec<f64>,
+}
+
+/// Everything of a [`VecEnv`] that changes while it runs, taken between steps with no
+/// finished episode pending ([`VecEnv::snapshot`]): each env's sim, RNG and episode, and the
+/// curricula. A run restored from it continues bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnvSnapshot {
+    slots: Vec<SlotSnapshot>,
+    terrain: Option<TerrainCurriculum>,
+    randomization_level: f64,
+    window: (usize, usize),
+    steps: u64,
 }
 
 /// N environments of one task.
@@ -536,6 +548,52 @@ impl VecEnv {
             self.randomization_level = cur.next_level(self.randomization_level, share);
             self.window = (0, 0);
         }
+    }
+
+    /// The state to save with a checkpoint ([`EnvSnapshot`]). Errors while finished episodes
+    /// wait to be drained ([`Self::drain_episodes`]): they are not part of the snapshot.
+    pub fn snapshot(&self) -> Result<EnvSnapshot, EnvError> {
+        if !self.finished.is_empty() {
+            return Err(EnvError::Argument(format!(
+                "snapshot with {} finished episodes not drained",
+                self.finished.len()
+            )));
+        }
+        Ok(EnvSnapshot {
+            slots: self.slots.iter().map(Slot::snapshot).collect(),
+            terrain: self.curriculum.clone(),
+            randomization_level: self.randomization_level,
+            window: self.window,
+            steps: self.steps,
+        })
+    }
+
+    /// Puts back a [`Self::snapshot`] of a VecEnv built from the same config and env count.
+    pub fn restore(&mut self, s: EnvSnapshot) -> Result<(), EnvError> {
+        let n = self.slots.len();
+        if s.slots.len() != n {
+            return Err(EnvError::Argument(format!(
+                "a saved env state of {} envs for {n} envs",
+                s.slots.len()
+            )));
+        }
+        if s.terrain.is_some() != self.curriculum.is_some() {
+            return Err(EnvError::Argument(
+                "a saved env state of another scene (terrain curriculum present in one only)"
+                    .into(),
+            ));
+        }
+        let sh = &self.shared;
+        for (i, (slot, saved)) in self.slots.iter_mut().zip(s.slots).enumerate() {
+            slot.restore(sh, saved)
+                .map_err(|e| EnvError::Argument(format!("saved env state of env {i}: {e}")))?;
+        }
+        self.curriculum = s.terrain;
+        self.randomization_level = s.randomization_level;
+        self.window = s.window;
+        self.steps = s.steps;
+        self.gather();
+        Ok(())
     }
 
     /// The curricula's state (for checkpoints).

@@ -31,6 +31,13 @@ impl TeacherEnv {
     }
 
     /// Length of the history part of the actor observation.
+    /// Puts back a saved env state ([`VecEnv::snapshot`]) and gathers its observations.
+    pub fn restore(&mut self, s: ahc_env::vec_env::EnvSnapshot) -> Result<(), String> {
+        self.env.restore(s).map_err(|e| e.to_string())?;
+        self.gather();
+        Ok(())
+    }
+
     pub fn history_dim(&self) -> usize {
         self.env.history_len() * self.env.obs_dim()
     }

@@ -34,7 +34,7 @@ pub use divergence::{DivergenceEvent, DivergenceReason};
 pub use error::SimError;
 pub use model::{G1Model, Ground, build_g1};
 pub use robot::{JOINTS, NUM_JOINTS};
-pub use robot_sim::RobotSim;
+pub use robot_sim::{RobotSim, SimSnapshot};
 pub use state::{ResetState, RobotState};
 
 /// Re-export of the MuJoCo bindings for code that needs what this crate does not wrap.

@@ -12,7 +12,7 @@
 use crate::robot::NUM_JOINTS;
 
 /// Per-joint PD parameters of one environment (randomization scales them per episode).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PdController {
     /// Stiffness [N m/rad], paper order.
     pub kp: [f64; NUM_JOINTS],

@@ -18,7 +18,7 @@ use crate::error::SimError;
 use crate::layout::Layout;
 
 /// Model-side parameters of one episode.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PhysicsParams {
     /// Sliding friction of the soles and the ground.
     pub friction: f64,

@@ -30,6 +30,23 @@ use crate::state::{ResetState, RobotState};
 /// `(TARGET_HISTORY - 1) * decimation` substeps (100 ms at both of the paper's rates).
 pub const TARGET_HISTORY: usize = 8;
 
+/// Everything of a [`RobotSim`] that changes while it runs, for a resumed run to continue
+/// bit for bit: MuJoCo's integration state (`mjSTATE_INTEGRATION`: time, positions,
+/// velocities, controls, applied forces, the solver's warm start) and the PD loop's own state.
+/// The model is not part of it: a randomized env re-derives its copy from the episode's
+/// parameters before [`RobotSim::restore`].
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SimSnapshot {
+    pub mujoco: Vec<f64>,
+    pub pd: PdController,
+    pub reset_state: ResetState,
+    pub targets: [[f64; NUM_JOINTS]; TARGET_HISTORY],
+    pub history_head: usize,
+    pub delay_substeps: usize,
+    pub actuated: bool,
+    pub state: RobotState,
+}
+
 /// One robot in its own `MjData`.
 pub struct RobotSim {
     data: MjData<Arc<MjModel>>,
@@ -130,6 +147,54 @@ impl RobotSim {
     /// The model this env steps (shared, or its own randomized copy).
     pub fn model(&self) -> &MjModel {
         self.data.model()
+    }
+
+    /// The state to save ([`SimSnapshot`]).
+    pub fn snapshot(&self) -> SimSnapshot {
+        SimSnapshot {
+            mujoco: self
+                .data
+                .state(MjtState::mjSTATE_INTEGRATION as u32)
+                .into_vec(),
+            pd: self.pd.clone(),
+            reset_state: self.reset_state.clone(),
+            targets: self.targets,
+            history_head: self.history_head,
+            delay_substeps: self.delay_substeps,
+            actuated: self.actuated,
+            state: self.state.clone(),
+        }
+    }
+
+    /// Puts back a saved state (on the same model: swap a randomized copy in first). The
+    /// next step continues exactly as the saved sim's next step would have.
+    pub fn restore(&mut self, s: &SimSnapshot) -> Result<(), crate::SimError> {
+        let spec = MjtState::mjSTATE_INTEGRATION as u32;
+        let n = self.data.model().state_size(spec);
+        if s.mujoco.len() != n || s.history_head >= TARGET_HISTORY {
+            return Err(crate::SimError::Argument(format!(
+                "a saved sim state of {} values (head {}) for a model whose state has {n}: \
+                 saved with another model",
+                s.mujoco.len(),
+                s.history_head
+            )));
+        }
+        self.data
+            .set_state(&s.mujoco, spec)
+            .map_err(|e| crate::SimError::Argument(format!("saved sim state: {e}")))?;
+        // What the split step keeps between substeps: positions, contacts and velocities
+        // derived from the integrated state (`mj_step1`, as after every substep).
+        self.data.step1();
+        self.warnings = WarningCounts::read(&self.data);
+        self.pd = s.pd.clone();
+        self.reset_state = s.reset_state.clone();
+        self.targets = s.targets;
+        self.history_head = s.history_head;
+        self.set_delay_substeps(s.delay_substeps)?;
+        self.actuated = s.actuated;
+        self.state = s.state.clone();
+        self.last_divergence = None;
+        Ok(())
     }
 
     /// Puts the robot in `reset` with zero applied forces and recomputes everything derived.

@@ -8,7 +8,7 @@
 use crate::robot::NUM_JOINTS;
 
 /// State of one robot, read out after each policy step.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RobotState {
     /// Simulated time since the last reset [s].
     pub time: f64,
@@ -75,7 +75,7 @@ impl RobotState {
 }
 
 /// Where a robot is put on reset.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ResetState {
     /// Base position, world frame [m].
     pub base_pos: [f64; 3],

@@ -54,7 +54,7 @@ pub fn legged_gym_move(distance: f32, patch_size: f32, commanded_distance: f32) 
 }
 
 /// Per-env (level, column) assignment.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TerrainCurriculum {
     levels: usize,
     columns: usize,

@@ -328,6 +328,32 @@ impl AmpEnv {
         Ok(env)
     }
 
+    /// Each env's window of recent postures (`[num_envs][AMP_WINDOW]`, oldest first): the
+    /// part of the AMP state that lives across iterations, for a checkpoint.
+    pub fn rings(&self) -> Vec<Vec<[f32; NUM_JOINTS]>> {
+        self.rings.iter().map(|r| r.iter().copied().collect()).collect()
+    }
+
+    /// Puts back a saved env state and the AMP windows ([`Self::rings`]) of the same run.
+    pub fn restore(
+        &mut self,
+        env: ahc_env::vec_env::EnvSnapshot,
+        rings: Vec<Vec<[f32; NUM_JOINTS]>>,
+    ) -> Result<(), String> {
+        if rings.len() != self.rings.len() || rings.iter().any(|r| r.len() != AMP_WINDOW) {
+            return Err(format!(
+                "saved AMP windows: {} envs of up to {} postures, expected {} envs of {AMP_WINDOW}",
+                rings.len(),
+                rings.iter().map(Vec::len).max().unwrap_or(0),
+                self.rings.len()
+            ));
+        }
+        self.inner.restore(env)?;
+        self.rings = rings.into_iter().map(VecDeque::from).collect();
+        self.rewards = self.inner.rewards().to_vec();
+        Ok(())
+    }
+
     fn joints(&self, i: usize) -> [f32; NUM_JOINTS] {
         let q = &self.inner.env.slots()[i].sim.state().q;
         std::array::from_fn(|k| q[k] as f32)

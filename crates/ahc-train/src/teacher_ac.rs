@@ -114,6 +114,25 @@ impl TeacherAc {
         self.pending_critic_norm = self.critic_norm.clone();
     }
 
+    /// The statistics gathered for the next rollout (actor, critic): what a resumed run
+    /// needs besides the ones in use ([`Self::sync_pending_norms`] approximates them by those).
+    pub fn pending_norms(&self) -> [&RunningNorm; 2] {
+        [&self.pending_actor_norm, &self.pending_critic_norm]
+    }
+
+    /// Puts back saved [`Self::pending_norms`]; errors on a width that does not fit.
+    pub fn set_pending_norms(&mut self, actor: RunningNorm, critic: RunningNorm) -> Result<(), String> {
+        if actor.dim != self.actor_norm.dim || critic.dim != self.critic_norm.dim {
+            return Err(format!(
+                "pending normalizers of widths {} and {}, expected {} and {}",
+                actor.dim, critic.dim, self.actor_norm.dim, self.critic_norm.dim
+            ));
+        }
+        self.pending_actor_norm = actor;
+        self.pending_critic_norm = critic;
+        Ok(())
+    }
+
     /// The actor's std per action.
     pub fn action_std(&self) -> Vec<f32> {
         vals(self.model().actor.std())

@@ -276,25 +276,55 @@ pub fn train_until(
     );
     ac.update_shards = cfg.update_shards;
     let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
+    let mut learning_rate = None;
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_checkpoint(&mut ac, &mut env.amp, &dir)?;
+        let state_path = dir.join(RUN_STATE_FILE);
         let path = dir.join("curriculum.json");
-        match std::fs::read(&path) {
+        match std::fs::read(&state_path) {
             Ok(bytes) => {
-                let state: CurriculumState = serde_json::from_slice(&bytes)
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
-                env.inner
-                    .env
-                    .restore_curriculum(state)
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                let s: RunState = ciborium::from_reader(bytes.as_slice())
+                    .map_err(|e| format!("{}: {e}", state_path.display()))?;
+                env.restore(s.env, s.amp_rings)
+                    .and_then(|()| {
+                        let [a, c] = s.pending_norms;
+                        let norm = |v: Vec<f64>, dim| ahc_nn::RunningNorm::from_vec(dim, &v);
+                        let (da, dc) = (ac.actor_norm.dim, ac.critic_norm.dim);
+                        ac.set_pending_norms(
+                            norm(a, da).map_err(|e| e.to_string())?,
+                            norm(c, dc).map_err(|e| e.to_string())?,
+                        )
+                    })
+                    .map_err(|e| format!("{}: {e}", state_path.display()))?;
+                learning_rate = Some(s.learning_rate);
             }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => eprintln!(
-                "{}: absent (a checkpoint from before curricula were saved): the curricula \
-                 start over",
-                path.display()
+                "{}: absent (a shipped or older checkpoint): the envs start new episodes and \
+                 the learning rate starts at its configured value, so the run is not the one \
+                 an uninterrupted run would have given",
+                state_path.display()
             ),
-            Err(e) => return Err(format!("{}: {e}", path.display())),
+            Err(e) => return Err(format!("{}: {e}", state_path.display())),
+        }
+        // Without the env state: at least the curricula go on where they were.
+        if learning_rate.is_none() {
+            match std::fs::read(&path) {
+                Ok(bytes) => {
+                    let state: CurriculumState = serde_json::from_slice(&bytes)
+                        .map_err(|e| format!("{}: {e}", path.display()))?;
+                    env.inner
+                        .env
+                        .restore_curriculum(state)
+                        .map_err(|e| format!("{}: {e}", path.display()))?;
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => eprintln!(
+                    "{}: absent (a checkpoint from before curricula were saved): the curricula \
+                     start over",
+                    path.display()
+                ),
+                Err(e) => return Err(format!("{}: {e}", path.display())),
+            }
         }
         eprintln!(
             "resuming {} at iteration {start} from {}",
@@ -319,6 +349,9 @@ pub fn train_until(
         },
         &env,
     );
+    if let Some(lr) = learning_rate {
+        ppo.learning_rate = lr;
+    }
     let mut metrics = Metrics::open(&run.path, start).map_err(|e| e.to_string())?;
     let progress = Progress::new(
         &format!("train {:?}", cfg.env.task).to_lowercase(),
@@ -429,10 +462,17 @@ pub fn train_until(
         );
         let out_of_time = max_seconds.is_some_and(|s| wall_start.elapsed().as_secs_f64() > s);
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
+            let state = RunState {
+                learning_rate: ppo.learning_rate,
+                env: env.inner.env.snapshot().map_err(|e| e.to_string())?,
+                amp_rings: env.rings(),
+                pending_norms: ac.pending_norms().map(ahc_nn::RunningNorm::to_vec),
+            };
             save_checkpoint(
                 &ac,
                 &env.amp,
                 env.inner.env.curriculum_state(),
+                &state,
                 &ckpts,
                 it + 1,
             )?;
@@ -444,13 +484,33 @@ pub fn train_until(
     Ok(summary)
 }
 
+/// A checkpoint's file with what a resumed run needs to continue bit for bit ([`RunState`]).
+/// Shipped policies leave it out (a resume then starts new episodes).
+pub const RUN_STATE_FILE: &str = "run_state.cbor";
+
+/// What changes during a teacher run besides the weights, optimizer and normalizers: the
+/// PPO learning rate (adapted under the KL rule), every env's state (sim, RNG, episode,
+/// curricula) and the AMP posture windows. Saved as CBOR ([`RUN_STATE_FILE`]).
+#[derive(Serialize, Deserialize)]
+struct RunState {
+    learning_rate: f64,
+    env: ahc_env::vec_env::EnvSnapshot,
+    amp_rings: Vec<Vec<[f32; ahc_sim::NUM_JOINTS]>>,
+    /// The teacher's normalizer statistics gathered for the next rollout (actor, critic;
+    /// `RunningNorm::to_vec`), ahead of the ones in use in `actor_norm.json`.
+    pending_norms: [Vec<f64>; 2],
+}
+
 fn save_checkpoint(
     ac: &TeacherAc,
     amp: &Amp,
     curriculum: CurriculumState,
+    state: &RunState,
     ckpts: &Checkpoints,
     iteration: u64,
 ) -> Result<(), String> {
+    let mut run_state = Vec::new();
+    ciborium::into_writer(state, &mut run_state).map_err(|e| format!("run state: {e}"))?;
     let model = ac.model.as_ref().expect("model present between updates");
     let weights = ahc_nn::checkpoint::to_bytes(model)?;
     ckpts
@@ -472,8 +532,9 @@ fn save_checkpoint(
                 ("amp_norm.json", norm_bytes(&amp.norm)),
                 (
                     "curriculum.json",
-                    serde_json::to_vec(&curriculum).expect("two floats serialize"),
+                    serde_json::to_vec(&curriculum).expect("floats serialize"),
                 ),
+                (RUN_STATE_FILE, run_state),
             ],
         )
         .map_err(|e| e.to_string())?;

@@ -1,7 +1,8 @@
 //! Same seed, same run (issue 17): each stage run twice with one seed writes byte-identical
 //! checkpoints (weights, optimizer states, normalizers) and metrics (timing columns aside); a
 //! second seed gives other weights (teachers, distillation, fine-tuning); one simulation thread gives the same run as two. Stages: walk and recover teachers (2 iterations, AMP on),
-//! distillation from those teachers, fine-tuning from that student (threads).
+//! distillation from those teachers, fine-tuning from that student (threads). A teacher run
+//! killed after a checkpoint and resumed writes what the uninterrupted run writes.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -11,8 +12,8 @@ fn ahc() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ahc"))
 }
 
-fn scratch() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ahc-reproducible-{}", std::process::id()));
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ahc-{test}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -97,7 +98,7 @@ fn teacher(task: &str, out: &Path, seed: u64, threads: usize) {
 
 #[test]
 fn each_stage_twice_with_one_seed_is_byte_identical() {
-    let root = scratch();
+    let root = scratch("reproducible");
     let d = |n: &str| root.join(n);
     for task in ["walk", "recover"] {
         teacher(task, &d(&format!("{task}-a")), 0, 2);
@@ -149,5 +150,53 @@ fn each_stage_twice_with_one_seed_is_byte_identical() {
     }
     assert_same_run(&d("ahc-a"), &d("ahc-b"));
     differs("ahc-a", "ahc-seed1", ".safetensors");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// A teacher run of `iterations` with a checkpoint every 2, short episodes (resets inside the
+/// window), AMP and every curriculum of the cpu preset on.
+fn teacher_segment(task: &str, out: &Path, iterations: u64) {
+    ok(ahc()
+        .args(["train", "--task", task, "--out", out.to_str().unwrap()])
+        .args(["--iterations", &iterations.to_string()])
+        .args(["--set", "num_envs=8", "--set", "ppo.steps_per_env=8"])
+        .args(["--set", "checkpoint_every=2", "--set", "amp.enabled=true"])
+        .args(["--set", "env.walk.episode_length=0.3"])
+        .args(["--set", "env.recover.episode_length=0.3"])
+        .args(["--set", "env.recover.unactuated=0.1"]));
+}
+
+#[test]
+fn a_killed_teacher_run_resumed_is_the_uninterrupted_run() {
+    let root = scratch("resume");
+    for task in ["walk", "recover"] {
+        let (a, b) = (root.join(format!("{task}-a")), root.join(format!("{task}-b")));
+        teacher_segment(task, &a, 4);
+        // B stops after its checkpoint at 2 and has logged part of iteration 2 when killed.
+        teacher_segment(task, &b, 2);
+        let csv = b.join("metrics.csv");
+        let mut text = std::fs::read_to_string(&csv).unwrap();
+        text.push_str("2,0.5,0.5\n");
+        std::fs::write(&csv, text).unwrap();
+        ok(ahc()
+            .args(["train", "--task", task, "--resume", b.to_str().unwrap()])
+            .args(["--iterations", "4"]));
+        assert_same_run(&a, &b);
+        assert!(
+            checkpoint_files(&b)
+                .keys()
+                .any(|k| k.ends_with("ckpt_00000004/run_state.cbor")),
+            "the env state is saved with each checkpoint"
+        );
+    }
+    // Only --iterations may change on resume.
+    let o = ahc()
+        .args(["train", "--task", "walk", "--resume"])
+        .arg(root.join("walk-b"))
+        .args(["--set", "num_envs=16"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("keeps its own config.toml"), "{err}");
     let _ = std::fs::remove_dir_all(&root);
 }

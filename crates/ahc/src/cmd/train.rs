@@ -29,7 +29,7 @@ pub struct Args {
     /// Overrides, dotted keys with TOML values: --set ppo.learning_rate=3e-4 --set num_envs=128.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
-    /// Shortcut for --set iterations=N.
+    /// Shortcut for --set iterations=N; with --resume, the run's new total of iterations.
     #[arg(long)]
     iterations: Option<u64>,
     /// AMP on, with the reference motions of this directory of LAFAN1-style CSVs (36 columns,
@@ -55,8 +55,26 @@ pub fn run(a: Args) -> Result<()> {
                 dir.join("config.toml").display()
             )
         })?;
-        let cfg: TrainConfig =
+        let mut cfg: TrainConfig =
             toml::from_str(&text).map_err(|e| anyhow!("{}/config.toml: {e}", dir.display()))?;
+        if !a.sets.is_empty() {
+            return Err(anyhow!(
+                "--set {}: a resumed run keeps its own config.toml (only --iterations may \
+                 change, to extend it); start a new run for other settings",
+                a.sets.join(" --set ")
+            ));
+        }
+        if let Some(n) = a.iterations.filter(|n| *n != cfg.iterations) {
+            // Extending (or shortening) the run: the config says so from now on.
+            eprintln!(
+                "{}/config.toml: iterations {} -> {n}",
+                dir.display(),
+                cfg.iterations
+            );
+            cfg.iterations = n;
+            let text = toml::to_string(&cfg).map_err(|e| anyhow!(e))?;
+            crate::io::write_atomic(&dir.join("config.toml"), text.as_bytes())?;
+        }
         let s = train(cfg, dir, true, command).map_err(|e| anyhow!(e))?;
         println!(
             "run {} at iteration {}",
