@@ -626,7 +626,7 @@ impl VecEnv {
                 forces.len()
             )));
         }
-        if let Some(f) = forces.iter().find(|f| !(**f >= 0.0)) {
+        if let Some(f) = forces.iter().find(|f| f.is_nan() || **f < 0.0) {
             return Err(EnvError::Argument(format!(
                 "curriculum state: a lift force of {f} N (forces must be >= 0)"
             )));

@@ -45,9 +45,17 @@ fn continues_bit_for_bit(cfg: EnvConfig, n: usize, before: usize, after: usize) 
         a.step(&actions(n, t)).unwrap();
         b.step(&actions(n, t)).unwrap();
         assert_eq!(outputs(&a), outputs(&b), "step {t}");
-        ended += a.terminated.iter().chain(&a.truncated).filter(|d| **d).count();
+        ended += a
+            .terminated
+            .iter()
+            .chain(&a.truncated)
+            .filter(|d| **d)
+            .count();
     }
-    assert!(ended > 0, "no episode ended: the test does not cover resets");
+    assert!(
+        ended > 0,
+        "no episode ended: the test does not cover resets"
+    );
     assert_eq!(a.drain_episodes(), b.drain_episodes());
     assert_eq!(a.curriculum_state(), b.curriculum_state());
     assert_eq!(a.snapshot().unwrap(), b.snapshot().unwrap());

@@ -331,7 +331,10 @@ impl AmpEnv {
     /// Each env's window of recent postures (`[num_envs][AMP_WINDOW]`, oldest first): the
     /// part of the AMP state that lives across iterations, for a checkpoint.
     pub fn rings(&self) -> Vec<Vec<[f32; NUM_JOINTS]>> {
-        self.rings.iter().map(|r| r.iter().copied().collect()).collect()
+        self.rings
+            .iter()
+            .map(|r| r.iter().copied().collect())
+            .collect()
     }
 
     /// Puts back a saved env state and the AMP windows ([`Self::rings`]) of the same run.

@@ -19,6 +19,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use ahc_env::VecEnv;
+use ahc_env::vec_env::EnvSnapshot;
 use ahc_rl::env::VecEnvironment;
 use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
@@ -32,7 +33,9 @@ use rand::seq::SliceRandom;
 use crate::distill_config::DistillConfig;
 use crate::distill_loss::mse_and_kl;
 use crate::ppo_loss::standard_normal;
-use crate::run_setup::{norm_bytes, open_run, read_norm};
+use crate::run_setup::{
+    RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, run_state_bytes,
+};
 use crate::student::{Student, student_rows};
 use crate::teacher_policy::TeacherPolicy;
 use crate::tensors::{t2, vals};
@@ -128,6 +131,13 @@ pub fn distill(
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_student(&mut student, &dir)?;
+        if let Some([walk, recover]) = read_run_state::<[EnvSnapshot; 2]>(&dir)? {
+            let state = dir.join(RUN_STATE_FILE);
+            for (pool, s) in pools.iter_mut().zip([walk, recover]) {
+                pool.restore(s)
+                    .map_err(|e| format!("{}: {e}", state.display()))?;
+            }
+        }
         eprintln!("resuming {} at iteration {start}", run.path.display());
     }
     let mut metrics = Metrics::open(&run.path, start).map_err(|e| e.to_string())?;
@@ -257,7 +267,10 @@ pub fn distill(
         );
         let out_of_time = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
-            save_student(&student, &ckpts, it + 1)?;
+            let envs = [pools[0].env.snapshot(), pools[1].env.snapshot()]
+                .map(|s| s.map_err(|e| e.to_string()));
+            let [w, r] = envs;
+            save_student(&student, &run_state_bytes(&[w?, r?])?, &ckpts, it + 1)?;
         }
         if out_of_time {
             break;
@@ -358,7 +371,13 @@ fn evaluate(student: &mut Student, s: &Samples, cfg: &DistillConfig, k: usize) -
 }
 
 /// Files of a student checkpoint.
-pub fn save_student(student: &Student, ckpts: &Checkpoints, iteration: u64) -> Result<(), String> {
+/// Saves the student with `run_state` (the pools' [`EnvSnapshot`]s, [`RUN_STATE_FILE`]).
+pub fn save_student(
+    student: &Student,
+    run_state: &[u8],
+    ckpts: &Checkpoints,
+    iteration: u64,
+) -> Result<(), String> {
     ckpts
         .save(
             iteration,
@@ -373,6 +392,7 @@ pub fn save_student(student: &Student, ckpts: &Checkpoints, iteration: u64) -> R
                 ),
                 ("student_norm.json", norm_bytes(&student.norm)),
                 ("iteration.txt", iteration.to_string().into_bytes()),
+                (RUN_STATE_FILE, run_state.to_vec()),
             ],
         )
         .map_err(|e| e.to_string())?;

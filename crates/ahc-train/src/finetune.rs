@@ -29,7 +29,9 @@ use ahc_run::progress::Progress;
 
 use crate::amp::{Amp, AmpEnv};
 use crate::finetune_config::FinetuneConfig;
-use crate::run_setup::{norm_bytes, open_run, read_norm};
+use crate::run_setup::{
+    RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, run_state_bytes,
+};
 use crate::shared_ac::{CriticMode, ExchangeStats, SharedAc, SharedAcParts};
 use crate::task_env::TaskEnv;
 
@@ -251,6 +253,7 @@ fn worker(
     };
     let worker_ckpts = Checkpoints::new(&worker_dir, worker_keep);
     let actor_ckpts = Checkpoints::new(out, cfg.keep_checkpoints);
+    let mut learning_rate = None;
     if start > 0 {
         if rank == 0 {
             load_optim(&mut ac.actor_optim, &actor_dir.join("optimizer.bpk"))?;
@@ -258,12 +261,23 @@ fn worker(
         let wd = checkpoint_at(&Checkpoints::new(&worker_dir, 0), start)
             .map_err(|e| format!("{}: {e}", worker_dir.display()))?;
         load_worker(&mut ac, &mut env.amp_env.amp, &wd)?;
+        if let Some(s) = read_run_state::<WorkerState>(&wd)? {
+            env.amp_env
+                .restore(s.env, s.amp_rings)
+                .and_then(|()| ac.set_pending_critic_norm(&s.pending_critic_norm))
+                .map_err(|e| format!("{}: {e}", wd.join(RUN_STATE_FILE).display()))?;
+            ac.surgery_rng = s.surgery_rng;
+            learning_rate = Some(s.learning_rate);
+        }
         if rank == 0 {
             eprintln!("resuming {} at iteration {start}", out.display());
         }
     }
 
     let mut ppo = Ppo::new(ppo_cfg, &env);
+    if let Some(lr) = learning_rate {
+        ppo.learning_rate = lr;
+    }
     let mut metrics = if rank == 0 {
         Some(Metrics::open(out, start).map_err(|e| e.to_string())?)
     } else {
@@ -372,7 +386,19 @@ fn worker(
         let late = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
         let late = share(ac.exchange.as_mut(), f64::from(u8::from(late)))? > 0.0;
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || late {
-            save_worker(&ac, &env.amp_env.amp, &worker_ckpts, it + 1)?;
+            let state = WorkerState {
+                env: env
+                    .amp_env
+                    .inner
+                    .env
+                    .snapshot()
+                    .map_err(|e| e.to_string())?,
+                amp_rings: env.amp_env.rings(),
+                learning_rate: ppo.learning_rate,
+                pending_critic_norm: ac.pending_critic_norm().to_vec(),
+                surgery_rng: ac.surgery_rng.clone(),
+            };
+            save_worker(&ac, &env.amp_env.amp, &state, &worker_ckpts, it + 1)?;
             ac.exchange.barrier().map_err(|e| e.to_string())?;
             if rank == 0 {
                 save_actor(&ac, &actor_ckpts, it + 1)?;
@@ -414,9 +440,22 @@ fn save_actor(ac: &SharedAc, ckpts: &Checkpoints, iteration: u64) -> Result<(), 
     Ok(())
 }
 
+/// What a worker carries across iterations besides weights, optimizers and normalizers (its
+/// [`RUN_STATE_FILE`]): the env, the AMP windows, the adapted learning rate, the critic
+/// statistics of the next rollout and PCGrad's order RNG.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct WorkerState {
+    env: ahc_env::vec_env::EnvSnapshot,
+    amp_rings: Vec<Vec<[f32; ahc_sim::NUM_JOINTS]>>,
+    learning_rate: f64,
+    pending_critic_norm: Vec<f64>,
+    surgery_rng: rand_pcg::Pcg64,
+}
+
 fn save_worker(
     ac: &SharedAc,
     amp: &Amp,
+    state: &WorkerState,
     ckpts: &Checkpoints,
     iteration: u64,
 ) -> Result<(), String> {
@@ -436,6 +475,7 @@ fn save_worker(
                 ),
                 ("discriminator_optimizer.bpk", amp.optimizer_bytes()?),
                 ("amp_norm.json", norm_bytes(&amp.norm)),
+                (RUN_STATE_FILE, run_state_bytes(state)?),
             ],
         )
         .map_err(|e| e.to_string())?;

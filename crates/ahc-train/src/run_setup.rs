@@ -74,6 +74,38 @@ pub fn read_norm(dir: &Path, name: &str, dim: usize) -> Result<ahc_nn::RunningNo
     ahc_nn::RunningNorm::from_vec(dim, &state).map_err(|e| format!("{}: {e}", p.display()))
 }
 
+/// A checkpoint's file with what a resumed run needs to continue bit for bit besides weights,
+/// optimizers and normalizers (env states, RNG-carrying episodes, adapted rates), as CBOR.
+/// Shipped policies leave it out: a resume then starts new episodes.
+pub const RUN_STATE_FILE: &str = "run_state.cbor";
+
+/// `state` as the bytes of [`RUN_STATE_FILE`].
+pub fn run_state_bytes<T: Serialize>(state: &T) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    ciborium::into_writer(state, &mut bytes).map_err(|e| format!("run state: {e}"))?;
+    Ok(bytes)
+}
+
+/// The [`RUN_STATE_FILE`] of checkpoint `dir`, or `None` (with a line on stderr saying what
+/// that means) when the checkpoint has none.
+pub fn read_run_state<T: DeserializeOwned>(dir: &Path) -> Result<Option<T>, String> {
+    let path = dir.join(RUN_STATE_FILE);
+    match std::fs::read(&path) {
+        Ok(bytes) => ciborium::from_reader(bytes.as_slice())
+            .map(Some)
+            .map_err(|e| format!("{}: {e}", path.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            eprintln!(
+                "{}: absent (a shipped or older checkpoint): the envs start new episodes, so \
+                 the run goes on like, not exactly as, an uninterrupted one",
+                path.display()
+            );
+            Ok(None)
+        }
+        Err(e) => Err(format!("{}: {e}", path.display())),
+    }
+}
+
 /// A running normalizer's state as JSON bytes.
 pub fn norm_bytes(n: &ahc_nn::RunningNorm) -> Vec<u8> {
     serde_json::to_vec(&n.to_vec()).expect("f64 vector serializes")

@@ -144,6 +144,18 @@ impl SharedAc {
             .expect("critics present between updates")
     }
 
+    /// The critic statistics gathered for the next rollout (a resumed run's state).
+    pub fn pending_critic_norm(&self) -> &RunningNorm {
+        &self.pending_critic_norm
+    }
+
+    /// Puts back saved [`Self::pending_critic_norm`] statistics of the same width.
+    pub fn set_pending_critic_norm(&mut self, v: &[f64]) -> Result<(), String> {
+        self.pending_critic_norm =
+            RunningNorm::from_vec(self.critic_norm.dim, v).map_err(|e| e.to_string())?;
+        Ok(())
+    }
+
     /// Makes the pending critic statistics equal to the ones in use (after loading).
     pub fn sync_pending_norms(&mut self) {
         self.pending_critic_norm = self.critic_norm.clone();

@@ -121,7 +121,11 @@ impl TeacherAc {
     }
 
     /// Puts back saved [`Self::pending_norms`]; errors on a width that does not fit.
-    pub fn set_pending_norms(&mut self, actor: RunningNorm, critic: RunningNorm) -> Result<(), String> {
+    pub fn set_pending_norms(
+        &mut self,
+        actor: RunningNorm,
+        critic: RunningNorm,
+    ) -> Result<(), String> {
         if actor.dim != self.actor_norm.dim || critic.dim != self.critic_norm.dim {
             return Err(format!(
                 "pending normalizers of widths {} and {}, expected {} and {}",

@@ -21,7 +21,9 @@ use ahc_run::progress::Progress;
 use serde::{Deserialize, Serialize};
 
 use crate::amp::{Amp, AmpConfig, AmpEnv};
-use crate::run_setup::{norm_bytes, open_run, read_norm};
+use crate::run_setup::{
+    RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, run_state_bytes,
+};
 use crate::teacher_ac::{TeacherAc, teacher};
 
 /// Everything a teacher run needs; written to `config.toml` in the run directory.
@@ -280,32 +282,17 @@ pub fn train_until(
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_checkpoint(&mut ac, &mut env.amp, &dir)?;
-        let state_path = dir.join(RUN_STATE_FILE);
         let path = dir.join("curriculum.json");
-        match std::fs::read(&state_path) {
-            Ok(bytes) => {
-                let s: RunState = ciborium::from_reader(bytes.as_slice())
-                    .map_err(|e| format!("{}: {e}", state_path.display()))?;
-                env.restore(s.env, s.amp_rings)
-                    .and_then(|()| {
-                        let [a, c] = s.pending_norms;
-                        let norm = |v: Vec<f64>, dim| ahc_nn::RunningNorm::from_vec(dim, &v);
-                        let (da, dc) = (ac.actor_norm.dim, ac.critic_norm.dim);
-                        ac.set_pending_norms(
-                            norm(a, da).map_err(|e| e.to_string())?,
-                            norm(c, dc).map_err(|e| e.to_string())?,
-                        )
-                    })
-                    .map_err(|e| format!("{}: {e}", state_path.display()))?;
-                learning_rate = Some(s.learning_rate);
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => eprintln!(
-                "{}: absent (a shipped or older checkpoint): the envs start new episodes and \
-                 the learning rate starts at its configured value, so the run is not the one \
-                 an uninterrupted run would have given",
-                state_path.display()
-            ),
-            Err(e) => return Err(format!("{}: {e}", state_path.display())),
+        if let Some(s) = read_run_state::<RunState>(&dir)? {
+            let [a, c] = s.pending_norms;
+            let norm = |v: Vec<f64>, dim| {
+                ahc_nn::RunningNorm::from_vec(dim, &v).map_err(|e| e.to_string())
+            };
+            let (da, dc) = (ac.actor_norm.dim, ac.critic_norm.dim);
+            env.restore(s.env, s.amp_rings)
+                .and_then(|()| ac.set_pending_norms(norm(a, da)?, norm(c, dc)?))
+                .map_err(|e| format!("{}: {e}", dir.join(RUN_STATE_FILE).display()))?;
+            learning_rate = Some(s.learning_rate);
         }
         // Without the env state: at least the curricula go on where they were.
         if learning_rate.is_none() {
@@ -484,13 +471,9 @@ pub fn train_until(
     Ok(summary)
 }
 
-/// A checkpoint's file with what a resumed run needs to continue bit for bit ([`RunState`]).
-/// Shipped policies leave it out (a resume then starts new episodes).
-pub const RUN_STATE_FILE: &str = "run_state.cbor";
-
 /// What changes during a teacher run besides the weights, optimizer and normalizers: the
 /// PPO learning rate (adapted under the KL rule), every env's state (sim, RNG, episode,
-/// curricula) and the AMP posture windows. Saved as CBOR ([`RUN_STATE_FILE`]).
+/// curricula) and the AMP posture windows, in [`RUN_STATE_FILE`].
 #[derive(Serialize, Deserialize)]
 struct RunState {
     learning_rate: f64,
@@ -509,8 +492,7 @@ fn save_checkpoint(
     ckpts: &Checkpoints,
     iteration: u64,
 ) -> Result<(), String> {
-    let mut run_state = Vec::new();
-    ciborium::into_writer(state, &mut run_state).map_err(|e| format!("run state: {e}"))?;
+    let run_state = run_state_bytes(state)?;
     let model = ac.model.as_ref().expect("model present between updates");
     let weights = ahc_nn::checkpoint::to_bytes(model)?;
     ckpts

@@ -2,7 +2,8 @@
 //! checkpoints (weights, optimizer states, normalizers) and metrics (timing columns aside); a
 //! second seed gives other weights (teachers, distillation, fine-tuning); one simulation thread gives the same run as two. Stages: walk and recover teachers (2 iterations, AMP on),
 //! distillation from those teachers, fine-tuning from that student (threads). A teacher run
-//! killed after a checkpoint and resumed writes what the uninterrupted run writes.
+//! a distillation or a fine-tuning killed after a checkpoint and resumed writes what the
+//! uninterrupted run writes.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -167,10 +168,13 @@ fn teacher_segment(task: &str, out: &Path, iterations: u64) {
 }
 
 #[test]
-fn a_killed_teacher_run_resumed_is_the_uninterrupted_run() {
+fn a_killed_run_resumed_is_the_uninterrupted_run() {
     let root = scratch("resume");
     for task in ["walk", "recover"] {
-        let (a, b) = (root.join(format!("{task}-a")), root.join(format!("{task}-b")));
+        let (a, b) = (
+            root.join(format!("{task}-a")),
+            root.join(format!("{task}-b")),
+        );
         teacher_segment(task, &a, 4);
         // B stops after its checkpoint at 2 and has logged part of iteration 2 when killed.
         teacher_segment(task, &b, 2);
@@ -189,6 +193,45 @@ fn a_killed_teacher_run_resumed_is_the_uninterrupted_run() {
             "the env state is saved with each checkpoint"
         );
     }
+    // Distillation from those teachers: the same, with both pools' env states.
+    let distill = |out: &Path, iterations: &str| {
+        ok(ahc()
+            .args(["distill", "--walk", root.join("walk-a").to_str().unwrap()])
+            .args(["--recover", root.join("recover-a").to_str().unwrap()])
+            .args(["--out", out.to_str().unwrap(), "--iterations", iterations])
+            .args(["--set", "envs_per_behavior=8", "--set", "steps_per_env=8"])
+            .args(["--set", "checkpoint_every=2"])
+            .args(["--set", "walk_env.walk.episode_length=0.3"])
+            .args(["--set", "recover_env.recover.episode_length=0.3"]));
+    };
+    let (a, b) = (root.join("student-a"), root.join("student-b"));
+    distill(&a, "4");
+    distill(&b, "2");
+    ok(ahc()
+        .args(["distill", "--resume", b.to_str().unwrap()])
+        .args(["--iterations", "4"]));
+    assert_same_run(&a, &b);
+    // Fine-tuning from that student (two task workers on threads), each worker with its env.
+    let finetune = |out: &Path, iterations: &str| {
+        ok(ahc()
+            .args([
+                "finetune",
+                "--from",
+                root.join("student-a").to_str().unwrap(),
+            ])
+            .args(["--out", out.to_str().unwrap(), "--iterations", iterations])
+            .args(["--set", "envs_per_task=8", "--set", "ppo.steps_per_env=8"])
+            .args(["--set", "checkpoint_every=2", "--set", "threads=1"])
+            .args(["--set", "walk_env.walk.episode_length=0.3"])
+            .args(["--set", "recover_env.recover.episode_length=0.3"]));
+    };
+    let (a, b) = (root.join("ahc-a"), root.join("ahc-b"));
+    finetune(&a, "4");
+    finetune(&b, "2");
+    ok(ahc()
+        .args(["finetune", "--resume", b.to_str().unwrap()])
+        .args(["--iterations", "4"]));
+    assert_same_run(&a, &b);
     // Only --iterations may change on resume.
     let o = ahc()
         .args(["train", "--task", "walk", "--resume"])
@@ -197,6 +240,9 @@ fn a_killed_teacher_run_resumed_is_the_uninterrupted_run() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("keeps its own config.toml"), "{err}");
+    assert!(
+        !o.status.success() && err.contains("keeps its own config.toml"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -23,7 +23,7 @@ pub struct Args {
     /// Overrides, dotted keys with TOML values: --set envs_per_behavior=32 --set kl_coef=1.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
-    /// Shortcut for --set iterations=N.
+    /// Shortcut for --set iterations=N; with --resume, the run's new total of iterations.
     #[arg(long)]
     iterations: Option<u64>,
     /// Run directory (default runs/distill-<unix time>).
@@ -42,7 +42,9 @@ pub fn run(a: Args) -> Result<()> {
     let limit = a.minutes.map(|m| m * 60.0);
     let (cfg, out, resume) = match &a.resume {
         Some(dir) => (
-            ahc_train::run_setup::read_config::<DistillConfig>(dir).map_err(|e| anyhow!(e))?,
+            super::resume_config(dir, &a.sets, a.iterations, |c: &mut DistillConfig| {
+                &mut c.iterations
+            })?,
             dir.clone(),
             true,
         ),

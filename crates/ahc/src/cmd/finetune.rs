@@ -24,7 +24,7 @@ pub struct Args {
     /// Overrides, dotted keys with TOML values: --set envs_per_task=32 --set surgery=symmetric.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
-    /// Shortcut for --set iterations=N.
+    /// Shortcut for --set iterations=N; with --resume, the run's new total of iterations.
     #[arg(long)]
     iterations: Option<u64>,
     /// Run directory (default runs/finetune-<unix time>; under mpirun give it explicitly).
@@ -42,7 +42,9 @@ pub fn run(a: Args) -> Result<()> {
     let command: Vec<String> = std::env::args().collect();
     let (cfg, out, resume) = match &a.resume {
         Some(dir) => (
-            ahc_train::run_setup::read_config::<FinetuneConfig>(dir).map_err(|e| anyhow!(e))?,
+            super::resume_config(dir, &a.sets, a.iterations, |c: &mut FinetuneConfig| {
+                &mut c.iterations
+            })?,
             dir.clone(),
             true,
         ),

@@ -17,3 +17,33 @@ pub mod rollout;
 pub mod sim2sim;
 pub mod terrain;
 pub mod train;
+
+/// The config of run `dir` for `--resume`: its own config.toml, extended to `iterations` when
+/// given (written back, with a line on stderr). A resumed run keeps every other setting:
+/// `--set` is an error.
+pub fn resume_config<C>(
+    dir: &std::path::Path,
+    sets: &[String],
+    iterations: Option<u64>,
+    total: impl Fn(&mut C) -> &mut u64,
+) -> anyhow::Result<C>
+where
+    C: serde::Serialize + serde::de::DeserializeOwned,
+{
+    if !sets.is_empty() {
+        anyhow::bail!(
+            "--set {}: a resumed run keeps its own config.toml (only --iterations may change, to \
+             extend it); start a new run for other settings",
+            sets.join(" --set ")
+        );
+    }
+    let mut cfg: C = ahc_train::run_setup::read_config(dir).map_err(|e| anyhow::anyhow!(e))?;
+    if let Some(n) = iterations.filter(|n| *total(&mut cfg) != *n) {
+        let path = dir.join("config.toml");
+        eprintln!("{}: iterations {} -> {n}", path.display(), total(&mut cfg));
+        *total(&mut cfg) = n;
+        let text = toml::to_string(&cfg).map_err(|e| anyhow::anyhow!(e))?;
+        crate::io::write_atomic(&path, text.as_bytes())?;
+    }
+    Ok(cfg)
+}

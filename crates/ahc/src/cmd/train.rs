@@ -49,32 +49,10 @@ pub fn run(a: Args) -> Result<()> {
     let task = a.task.into();
     let command: Vec<String> = std::env::args().collect();
     if let Some(dir) = &a.resume {
-        let text = std::fs::read_to_string(dir.join("config.toml")).map_err(|e| {
-            anyhow!(
-                "{}: {e} (is it a run directory?)",
-                dir.join("config.toml").display()
-            )
-        })?;
-        let mut cfg: TrainConfig =
-            toml::from_str(&text).map_err(|e| anyhow!("{}/config.toml: {e}", dir.display()))?;
-        if !a.sets.is_empty() {
-            return Err(anyhow!(
-                "--set {}: a resumed run keeps its own config.toml (only --iterations may \
-                 change, to extend it); start a new run for other settings",
-                a.sets.join(" --set ")
-            ));
-        }
-        if let Some(n) = a.iterations.filter(|n| *n != cfg.iterations) {
-            // Extending (or shortening) the run: the config says so from now on.
-            eprintln!(
-                "{}/config.toml: iterations {} -> {n}",
-                dir.display(),
-                cfg.iterations
-            );
-            cfg.iterations = n;
-            let text = toml::to_string(&cfg).map_err(|e| anyhow!(e))?;
-            crate::io::write_atomic(&dir.join("config.toml"), text.as_bytes())?;
-        }
+        let cfg: TrainConfig =
+            super::resume_config(dir, &a.sets, a.iterations, |c: &mut TrainConfig| {
+                &mut c.iterations
+            })?;
         let s = train(cfg, dir, true, command).map_err(|e| anyhow!(e))?;
         println!(
             "run {} at iteration {}",
