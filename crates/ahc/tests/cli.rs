@@ -116,6 +116,32 @@ fn bench_prints_comparable_json() {
 }
 
 #[test]
+fn bench_learn_reports_the_ratio_to_the_physics_only_rate() {
+    let dir = scratch("bench-learn");
+    let out = dir.join("run");
+    let args = [
+        "bench", "learn", "--task", "walk", "--minutes", "0.05", "--json", "--floor-seconds",
+        "1", "--set", "num_envs=8", "--set", "ppo.steps_per_env=8", "--out",
+    ];
+    let mut all: Vec<&str> = args.to_vec();
+    all.push(out.to_str().unwrap());
+    let (ok, stdout, err) = ahc(&all);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let f = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+    let (learn, floor) = (
+        f("learning_steps_per_second"),
+        f("physics_only_steps_per_second"),
+    );
+    assert!(learn > 0.0 && floor > learn, "{v}");
+    assert!((f("ratio") - learn / floor).abs() < 1e-9, "{v}");
+    let share = f("update_share");
+    let split = f("simulation_seconds") + f("inference_seconds") + f("update_seconds");
+    assert!(share > 0.0 && share < 1.0 && split > 0.0, "{v}");
+    assert!(v["iterations"].as_u64().unwrap() >= 1, "{v}");
+}
+
+#[test]
 fn bad_config_names_the_file_and_field() {
     let dir = scratch("badcfg");
     let cfg = dir.join("sim.toml");

@@ -47,6 +47,75 @@ struct LearnArgs {
     /// Overrides of the cpu preset (as `ahc train --set`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
+    /// Print the measurements as JSON (after the run) instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Seconds of the physics-only measurement after the run.
+    #[arg(long, default_value_t = 10.0)]
+    floor_seconds: f64,
+}
+
+/// What `ahc bench learn` measured, in one process: the learning run's rate and time split
+/// (medians over its iterations, the first left out as warm-up), then the same envs stepped
+/// alone (same config, env count and threads; random actions) for the physics-only rate.
+#[derive(Serialize)]
+struct LearnReport {
+    task: String,
+    cores: usize,
+    num_envs: usize,
+    steps_per_env: usize,
+    iterations: u64,
+    /// Env steps per second of wall time with learning.
+    learning_steps_per_second: f64,
+    /// The same envs alone.
+    physics_only_steps_per_second: f64,
+    /// learning / physics-only (issue 12's target: >= 0.6).
+    ratio: f64,
+    /// Per iteration [s]: collection (simulation + inference), and the PPO update.
+    simulation_seconds: f64,
+    inference_seconds: f64,
+    update_seconds: f64,
+    /// update / (collection + update) (target: <= 0.35).
+    update_share: f64,
+    /// The learning metric's mean over the first and the last 10 % of iterations.
+    metric: String,
+    metric_start: f64,
+    metric_end: f64,
+}
+
+/// Env steps per second of `num_envs` envs of `cfg` alone on `threads` threads, stepped with
+/// uniform random actions in [-1, 1] for about `seconds` (at least `min_steps` steps).
+fn physics_only_rate(
+    cfg: &ahc_env::EnvConfig,
+    num_envs: usize,
+    threads: usize,
+    seconds: f64,
+    min_steps: usize,
+) -> Result<f64> {
+    use rand::Rng;
+    let mut env = ahc_env::VecEnv::new(cfg.clone(), num_envs, threads, 1)?;
+    let mut rng = ahc_sim::rng::stream(1, 0, "bench-actions");
+    let mut actions = vec![0.0f32; num_envs * NUM_JOINTS];
+    env.step(&actions)?; // warm-up
+    let (t0, mut steps) = (Instant::now(), 0usize);
+    while steps < min_steps || t0.elapsed().as_secs_f64() < seconds {
+        actions
+            .iter_mut()
+            .for_each(|a| *a = rng.random_range(-1.0..1.0));
+        env.step(&actions)?;
+        env.drain_episodes();
+        steps += 1;
+    }
+    Ok((steps * num_envs) as f64 / t0.elapsed().as_secs_f64())
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut v: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// The metric that says how far a teacher got: velocity tracking for walk, standing up and
@@ -71,6 +140,8 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
     sets.push("iterations=1000000".into());
     let cfg = apply_overrides(&TrainConfig::preset(task, Preset::Cpu), &sets)
         .map_err(|e| anyhow::anyhow!(e))?;
+    let (env_cfg, num_envs, threads) = (cfg.env.clone(), cfg.num_envs, cfg.threads);
+    let steps_per_env = cfg.ppo.steps_per_env;
     let out = a.out.unwrap_or_else(|| {
         let t = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
@@ -103,12 +174,55 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
         mean(&curve[..window.min(curve.len())]),
         mean(&curve[curve.len().saturating_sub(window)..]),
     );
-    let sps = cols
-        .get("perf/steps_per_second")
-        .map_or(f64::NAN, |v| mean(v));
+    // Medians over the iterations after the first (warm-up: allocations, page faults).
+    let col = |k: &str| {
+        let v = cols.get(k).map_or(&[][..], |v| &v[..]);
+        median(v.get(1..).filter(|r| !r.is_empty()).unwrap_or(v))
+    };
+    let sps = col("perf/steps_per_second");
+    let (sim, inf, upd) = (
+        col("perf/simulation_seconds"),
+        col("perf/inference_seconds"),
+        col("perf/update_seconds"),
+    );
+    if !a.json {
+        eprintln!("measuring the same envs alone (physics-only rate) ...");
+    }
+    let floor = physics_only_rate(&env_cfg, num_envs, threads, a.floor_seconds, 2 * steps_per_env)?;
+    let r = LearnReport {
+        task: format!("{task:?}").to_lowercase(),
+        cores: std::thread::available_parallelism().map_or(1, usize::from),
+        num_envs,
+        steps_per_env,
+        iterations: s.iterations_done,
+        learning_steps_per_second: sps,
+        physics_only_steps_per_second: floor,
+        ratio: sps / floor,
+        simulation_seconds: sim,
+        inference_seconds: inf,
+        update_seconds: upd,
+        update_share: upd / (sim + inf + upd),
+        metric: key.into(),
+        metric_start: start,
+        metric_end: end,
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(());
+    }
     println!(
-        "ahc bench learn: {task:?}, cpu preset, {:.1} min, {} iterations, {:.0} env steps/s",
-        a.minutes, s.iterations_done, sps
+        "ahc bench learn: {task:?}, cpu preset, {:.1} min, {} iterations, {} cores",
+        a.minutes, s.iterations_done, r.cores
+    );
+    println!(
+        "  with learning {sps:.0} env steps/s, the same {num_envs} envs alone {floor:.0}: ratio \
+         {:.2} (target >= 0.6)",
+        r.ratio
+    );
+    println!(
+        "  per iteration: simulation {sim:.2} s, inference {inf:.2} s, update {upd:.2} s \
+         (update share {:.2}, target <= 0.35)",
+        r.update_share
     );
     println!("  {what}: {start:.3} (first 10 % of iterations) -> {end:.3} (last 10 %)");
     println!(
