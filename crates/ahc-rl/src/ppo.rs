@@ -203,6 +203,9 @@ pub struct Ppo {
     pub cfg: PpoConfig,
     pub learning_rate: f64,
     storage: RolloutStorage,
+    /// The step's actor and critic observations (`[N, D]`), reused: no allocation per step.
+    actor_obs: Vec<f32>,
+    critic_obs: Vec<f32>,
 }
 
 impl Ppo {
@@ -219,6 +222,8 @@ impl Ppo {
             learning_rate: cfg.learning_rate,
             cfg,
             storage,
+            actor_obs: Vec::new(),
+            critic_obs: Vec::new(),
         }
     }
 
@@ -234,8 +239,15 @@ impl Ppo {
         self.storage.clear();
         let mut reward_sum = vec![0.0f64; g];
         let mut simulation_seconds = 0.0;
+        let (mut a_obs, mut c_obs) = (
+            std::mem::take(&mut self.actor_obs),
+            std::mem::take(&mut self.critic_obs),
+        );
         for _ in 0..self.cfg.steps_per_env {
-            let (a_obs, c_obs) = (env.actor_obs().to_vec(), env.critic_obs().to_vec());
+            a_obs.clear();
+            a_obs.extend_from_slice(env.actor_obs());
+            c_obs.clear();
+            c_obs.extend_from_slice(env.critic_obs());
             let out = ac.act(&a_obs, &c_obs, rng);
             let ts = std::time::Instant::now();
             env.step(&out.actions)?;
@@ -255,6 +267,7 @@ impl Ppo {
                 truncated: env.truncated(),
             });
         }
+        (self.actor_obs, self.critic_obs) = (a_obs, c_obs);
         let last = ac.values(env.critic_obs());
         let collect_seconds = t0.elapsed().as_secs_f64();
         let t1 = std::time::Instant::now();
