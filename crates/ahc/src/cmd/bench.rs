@@ -85,7 +85,7 @@ struct LearnReport {
 
 /// Env steps per second of `num_envs` envs of `cfg` alone on `threads` threads, stepped with
 /// uniform random actions in [-1, 1] for about `seconds` (at least `min_steps` steps).
-fn physics_only_rate(
+pub(crate) fn physics_only_rate(
     cfg: &ahc_env::EnvConfig,
     num_envs: usize,
     threads: usize,

@@ -169,6 +169,16 @@ pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
         eprintln!("mpirun not found: MPI row skipped (scripts/setup-mpi.sh installs OpenMPI)");
     }
 
+    // The floor: both tasks' envs alone, stepped in turn as the two workers would share the
+    // cores (same env configs, env counts and threads).
+    eprintln!("\nmeasuring the same envs alone (physics-only rate) ...");
+    let n = cfg.envs_per_task;
+    let rate = |env: &ahc_env::EnvConfig| {
+        super::bench::physics_only_rate(env, n, cfg.threads, 5.0, 2 * cfg.ppo.steps_per_env)
+    };
+    let (walk, recover) = (rate(&cfg.walk_env)?, rate(&cfg.recover_env)?);
+    // Time for one step of each task's envs, then both tasks' env steps per second.
+    let floor = 2.0 * n as f64 / (n as f64 / walk + n as f64 / recover);
     println!(
         "\nahc bench finetune: {} envs per task x {} steps, {} iterations (first not counted), {} cores",
         cfg.envs_per_task,
@@ -191,6 +201,19 @@ pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
                 println!("| | | | {task} | {sim:.2} | {inf:.2} | {upd:.2} | |");
             }
         }
+    }
+    println!(
+        "physics-only (the same envs alone): walk {walk:.0}, recover {recover:.0}, both \
+         {floor:.0} env steps/s"
+    );
+    for (name, s) in &rows {
+        let update: f64 = s.tasks.iter().map(|t| t.3).sum::<f64>() / s.tasks.len() as f64;
+        println!(
+            "{name}: ratio to physics-only {:.2} (target >= 0.6); update share of an \
+             iteration {:.2} (target <= 0.35)",
+            s.steps_per_second / floor,
+            update / s.iteration
+        );
     }
     if let [(_, t), (_, m)] = rows.as_slice() {
         println!(
