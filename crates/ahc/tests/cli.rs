@@ -120,8 +120,20 @@ fn bench_learn_reports_the_ratio_to_the_physics_only_rate() {
     let dir = scratch("bench-learn");
     let out = dir.join("run");
     let args = [
-        "bench", "learn", "--task", "walk", "--minutes", "0.05", "--json", "--floor-seconds",
-        "1", "--set", "num_envs=8", "--set", "ppo.steps_per_env=8", "--out",
+        "bench",
+        "learn",
+        "--task",
+        "walk",
+        "--minutes",
+        "0.05",
+        "--json",
+        "--floor-seconds",
+        "1",
+        "--set",
+        "num_envs=8",
+        "--set",
+        "ppo.steps_per_env=8",
+        "--out",
     ];
     let mut all: Vec<&str> = args.to_vec();
     all.push(out.to_str().unwrap());
@@ -139,6 +151,31 @@ fn bench_learn_reports_the_ratio_to_the_physics_only_rate() {
     let split = f("simulation_seconds") + f("inference_seconds") + f("update_seconds");
     assert!(share > 0.0 && share < 1.0 && split > 0.0, "{v}");
     assert!(v["iterations"].as_u64().unwrap() >= 1, "{v}");
+}
+
+#[test]
+fn bench_distill_reports_the_ratio_to_the_physics_only_rate() {
+    let dir = scratch("bench-distill");
+    let out = dir.join("bench");
+    let (ok, stdout, err) = ahc(&[
+        "bench",
+        "distill",
+        "--iterations",
+        "2",
+        "--envs-per-behavior",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let ratio: f64 = stdout
+        .split("ratio ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no ratio in {stdout}"));
+    assert!(ratio > 0.0 && ratio < 1.0, "{stdout}");
+    assert!(stdout.contains("update share"), "{stdout}");
 }
 
 #[test]

@@ -31,6 +31,8 @@ enum What {
     Learn(LearnArgs),
     /// Fine-tuning steps/s and time split, task workers as threads and as 2 MPI ranks.
     Finetune(super::bench_finetune::FinetuneBenchArgs),
+    /// Distillation steps/s against the same envs alone, and the time split.
+    Distill(super::bench_distill::DistillBenchArgs),
 }
 
 #[derive(clap::Args)]
@@ -188,7 +190,13 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
     if !a.json {
         eprintln!("measuring the same envs alone (physics-only rate) ...");
     }
-    let floor = physics_only_rate(&env_cfg, num_envs, threads, a.floor_seconds, 2 * steps_per_env)?;
+    let floor = physics_only_rate(
+        &env_cfg,
+        num_envs,
+        threads,
+        a.floor_seconds,
+        2 * steps_per_env,
+    )?;
     let r = LearnReport {
         task: format!("{task:?}").to_lowercase(),
         cores: std::thread::available_parallelism().map_or(1, usize::from),
@@ -414,6 +422,7 @@ pub fn run(args: Args) -> Result<()> {
         What::Env(a) => bench_env(a),
         What::Learn(a) => bench_learn(a),
         What::Finetune(a) => super::bench_finetune::bench_finetune(a),
+        What::Distill(a) => super::bench_distill::bench_distill(a),
     }
 }
 

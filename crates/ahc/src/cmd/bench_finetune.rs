@@ -46,7 +46,7 @@ struct Split {
     tasks: Vec<(&'static str, f64, f64, f64)>,
 }
 
-fn mean_after_first(cols: &BTreeMap<String, Vec<f64>>, key: &str) -> Result<f64> {
+pub(crate) fn mean_after_first(cols: &BTreeMap<String, Vec<f64>>, key: &str) -> Result<f64> {
     let v = cols
         .get(key)
         .ok_or_else(|| anyhow!("metrics.csv has no column {key}"))?;

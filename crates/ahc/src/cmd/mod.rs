@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod bench_distill;
 pub mod bench_finetune;
 pub mod demo;
 pub mod deploy;
