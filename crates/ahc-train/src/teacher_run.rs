@@ -336,6 +336,17 @@ pub fn train_until(
         },
         &env,
     );
+    if learning_rate.is_none() && start > 0 && cfg.ppo.adaptive_lr {
+        // No run state (a shipped checkpoint): go on near the adapted rate, the last logged
+        // iteration's mean, instead of restarting the KL rule from the initial rate.
+        learning_rate = last_logged_rate(&run.path, start);
+        if let Some(lr) = learning_rate {
+            eprintln!(
+                "learning rate {lr:.2e} (the mean of iteration {} in metrics.csv)",
+                start - 1
+            );
+        }
+    }
     if let Some(lr) = learning_rate {
         ppo.learning_rate = lr;
     }
@@ -469,6 +480,19 @@ pub fn train_until(
         }
     }
     Ok(summary)
+}
+
+/// `ppo/learning_rate` of iteration `start - 1` in the run's metrics.csv, if logged.
+fn last_logged_rate(run: &Path, start: u64) -> Option<f64> {
+    let cols = ahc_run::metrics::read_csv(&run.join("metrics.csv")).ok()?;
+    let row = cols
+        .get("iteration")?
+        .iter()
+        .rposition(|it| *it == (start - 1) as f64)?;
+    cols.get("ppo/learning_rate")?
+        .get(row)
+        .copied()
+        .filter(|lr| lr.is_finite() && *lr > 0.0)
 }
 
 /// What changes during a teacher run besides the weights, optimizer and normalizers: the
