@@ -550,6 +550,16 @@ impl VecEnv {
         }
     }
 
+    /// The G1 of this scene with its visual meshes, for rendering only (same ground, same
+    /// `qpos` layout as the envs' models; see [`ahc_sim::build_g1_visual`]).
+    pub fn visual_model(&self) -> Result<ahc_sim::G1Model, EnvError> {
+        let ground = match &self.shared.terrain {
+            Some(t) => Ground::Terrain(&t.field),
+            None => Ground::Plane,
+        };
+        Ok(ahc_sim::build_g1_visual(&self.shared.cfg.sim, ground)?)
+    }
+
     /// The state to save with a checkpoint ([`EnvSnapshot`]). Errors while finished episodes
     /// wait to be drained ([`Self::drain_episodes`]): they are not part of the snapshot.
     pub fn snapshot(&self) -> Result<EnvSnapshot, EnvError> {

@@ -22,6 +22,9 @@ pub struct RenderOptions {
     pub floor_grid: Option<f64>,
     /// Colour of the grid lines.
     pub grid_rgba: [f32; 4],
+    /// Draw mjlab's collision geoms (group 3). Off for a model with visual meshes
+    /// (`ahc_sim::build_g1_visual`), where the meshes are the robot's shape.
+    pub collision_geoms: bool,
 }
 
 /// Upper bound on [`RenderOptions::multisample`] (OpenGL implementations clamp lower).
@@ -41,6 +44,22 @@ impl Default for RenderOptions {
             ground_rgba: Some([0.30, 0.36, 0.42, 1.0]),
             floor_grid: Some(1.0),
             grid_rgba: [0.42, 0.47, 0.53, 1.0],
+            collision_geoms: true,
+        }
+    }
+}
+
+impl RenderOptions {
+    /// For a model with the G1's visual meshes and scenery (`ahc_sim::build_g1_visual`):
+    /// the model's own materials (silver and black robot, checker ground, sky), the collision
+    /// geoms hidden, no drawn grid (the checker shows motion).
+    pub fn meshes() -> Self {
+        Self {
+            robot_rgba: None,
+            ground_rgba: None,
+            floor_grid: None,
+            collision_geoms: false,
+            ..Self::default()
         }
     }
 }

@@ -90,7 +90,7 @@ impl Renderer {
             .width(width)
             .height(height)
             .num_visual_user_geom(options.grid_geoms() as u32)
-            .opts(visible_groups())
+            .opts(visible_groups(options.collision_geoms))
             .build(&styled)
             .map_err(|e| match e {
                 RendererError::GlutinError(g) => RenderError::Context {
@@ -138,12 +138,27 @@ impl Renderer {
         &self.options
     }
 
-    /// Draws the state in `data` (its model must have the renderer's model's layout) from
-    /// `camera`.
+    /// Draws the state in `data` from `camera`. `data`'s model is the renderer's model or one
+    /// with its joints and other geoms: the lean training model drawn on its visual copy
+    /// (`ahc_sim::build_g1_visual`), whose pose is then recomputed from `qpos`.
     pub fn render<M: ModelType>(&mut self, data: &MjData<M>, camera: &Camera) -> Result<Frame> {
         camera.validate()?;
-        data.copy_visual_to(&mut self.scratch)
-            .map_err(|e| RenderError::ModelMismatch { reason: chain(&e) })?;
+        if data.model().ngeom() == self.scratch.model().ngeom() {
+            data.copy_visual_to(&mut self.scratch)
+                .map_err(|e| RenderError::ModelMismatch { reason: chain(&e) })?;
+        } else {
+            let (nq, want) = (data.qpos().len(), self.scratch.qpos().len());
+            if nq != want {
+                return Err(RenderError::ModelMismatch {
+                    reason: format!(
+                        "the state has {nq} positions, the renderer's model {want}: not the \
+                         same robot"
+                    ),
+                });
+            }
+            self.scratch.qpos_mut().copy_from_slice(data.qpos());
+            self.scratch.forward(); // kinematics and the body-attached light
+        }
         let lookat = camera.lookat(&self.scratch)?;
         if let (Some(spacing), Some(z)) = (self.options.floor_grid, self.grid_z) {
             let rgba = self.options.grid_rgba;
@@ -164,9 +179,15 @@ impl Renderer {
 }
 
 /// MuJoCo's default visualization options with every geom group shown (mjlab's collision
-/// geoms are in group 3, hidden by default).
-fn visible_groups() -> MjvOption {
+/// geoms are in group 3, hidden by MuJoCo's defaults), or all but group 3.
+fn visible_groups(collision: bool) -> MjvOption {
     let mut opt = MjvOption::default();
     opt.geomgroup.fill(1);
+    if !collision {
+        opt.geomgroup[COLLISION_GROUP] = 0;
+    }
     opt
 }
+
+/// mjlab's geom group of the G1's collision geoms.
+const COLLISION_GROUP: usize = 3;

@@ -194,3 +194,50 @@ fn multisampling_and_styling_options_change_the_picture() {
     );
     assert!(diff(p, q) > 30, "{p:?} vs {q:?}");
 }
+
+/// Mean luma (Rec. 601) of a frame, 0-255.
+fn mean_luma(f: &ahc_render::Frame) -> f64 {
+    let px = f.rgb.chunks_exact(3);
+    let n = px.len() as f64;
+    px.map(|p| 0.299 * f64::from(p[0]) + 0.587 * f64::from(p[1]) + 0.114 * f64::from(p[2]))
+        .sum::<f64>()
+        / n
+}
+
+#[test]
+fn the_lean_state_is_drawn_with_the_visual_meshes_in_a_lit_scene() {
+    let (lean, mut sim) = g1_on_plane();
+    let visual = ahc_sim::build_g1_visual(&SimConfig::default(), Ground::Plane).unwrap();
+    assert_eq!(visual.model.nq(), lean.model.nq(), "same joints");
+    assert!(
+        visual.model.ngeom() > lean.model.ngeom() + 20,
+        "{} geoms, lean {}: the meshes are kept",
+        visual.model.ngeom(),
+        lean.model.ngeom()
+    );
+    let cam = Camera::tracking_named(&visual.model, robot::names::PELVIS).unwrap();
+    let mut r = Renderer::with_options(&visual.model, W, H, RenderOptions::meshes()).unwrap();
+    let meshes = r.render(sim.data(), &cam).unwrap();
+    let mut old = Renderer::new(&lean.model, W, H).unwrap();
+    let capsules = old.render(sim.data(), &cam).unwrap();
+    assert!(
+        mean_luma(&meshes) > mean_luma(&capsules) + 30.0,
+        "luma {:.0} (meshes) vs {:.0} (capsules)",
+        mean_luma(&meshes),
+        mean_luma(&capsules)
+    );
+    assert!(changed_fraction(&meshes, &capsules, 30) > 0.3);
+    // The pose comes from the lean state: moving the robot moves the drawing.
+    sim.data_mut().qpos_mut()[1] += 0.5;
+    sim.data_mut().forward();
+    let moved = r
+        .render(sim.data(), &Camera::fixed([0.0, 0.0, 0.7]))
+        .unwrap();
+    let still = {
+        sim.data_mut().qpos_mut()[1] -= 0.5;
+        sim.data_mut().forward();
+        r.render(sim.data(), &Camera::fixed([0.0, 0.0, 0.7]))
+            .unwrap()
+    };
+    assert!(changed_fraction(&moved, &still, 30) > 0.01);
+}

@@ -32,7 +32,7 @@ pub use batch::BatchSim;
 pub use config::{ActionMode, Collisions, SimConfig};
 pub use divergence::{DivergenceEvent, DivergenceReason};
 pub use error::SimError;
-pub use model::{G1Model, Ground, build_g1};
+pub use model::{G1Model, Ground, build_g1, build_g1_visual};
 pub use robot::{JOINTS, NUM_JOINTS};
 pub use robot_sim::{RobotSim, SimSnapshot};
 pub use state::{ResetState, RobotState};

@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use ahc_terrain::HeightField;
 use mujoco_rs::prelude::*;
-use mujoco_rs::wrappers::mj_editing::{MjsGeom, MjtLimited, SpecItem};
+use mujoco_rs::wrappers::mj_editing::{MjsGeom, MjtBuiltin, MjtLimited, SpecItem};
 
 use crate::config::{Collisions, SimConfig};
 use crate::error::SimError;
@@ -53,6 +53,17 @@ fn build_err(step: &'static str) -> impl Fn(MjEditError) -> SimError {
 
 /// Builds and compiles the 20-DoF G1 on `ground` with the rates and gains of `cfg`.
 pub fn build_g1(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError> {
+    build(cfg, ground, false)
+}
+
+/// The same G1 with mjlab's visual meshes kept (group 2, no contacts, no mass), for rendering
+/// only: its joints, bodies and `qpos` layout are those of [`build_g1`]'s model, so a state of
+/// the lean training model can be drawn on it (copy `qpos`, run the kinematics).
+pub fn build_g1_visual(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError> {
+    build(cfg, ground, true)
+}
+
+fn build(cfg: &SimConfig, ground: Ground<'_>, visual: bool) -> Result<G1Model, SimError> {
     cfg.validate()?;
     let path = if cfg.model_path.as_os_str().is_empty() {
         paths::default_g1_xml()
@@ -82,8 +93,10 @@ pub fn build_g1(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError
     }
 
     delete_locked(&mut spec)?;
-    spec.discard_visual()
-        .map_err(build_err("discard visual geoms"))?;
+    if !visual {
+        spec.discard_visual()
+            .map_err(build_err("discard visual geoms"))?;
+    }
     if cfg.fixed_base {
         let base = spec.joint_mut(FREE_JOINT).ok_or(SimError::Build {
             step: "fix the base",
@@ -102,10 +115,20 @@ pub fn build_g1(cfg: &SimConfig, ground: Ground<'_>) -> Result<G1Model, SimError
     }
     set_collisions(&mut spec, cfg);
     add_ground(&mut spec, ground);
+    if visual {
+        add_scenery(&mut spec)?;
+    }
     add_motors(&mut spec, cfg)?;
     set_options(&mut spec, cfg);
 
-    let model = spec.compile().map_err(build_err("compile"))?;
+    let mut model = spec.compile().map_err(build_err("compile"))?;
+    if visual {
+        // A lit scene: MuJoCo's headlight (at the camera) brighter than its default 0.1 / 0.4.
+        let h = &mut model.vis_mut().headlight;
+        h.ambient = [0.35; 3];
+        h.diffuse = [0.55; 3];
+        h.specular = [0.2; 3];
+    }
     let layout = Layout::resolve(&model)?;
     Ok(G1Model {
         model: Arc::new(model),
@@ -183,6 +206,42 @@ fn set_collisions(spec: &mut MjSpec, cfg: &SimConfig) {
             }
         }
     }
+}
+
+/// Name of the ground's checker material in the visual model.
+pub const GROUND_MATERIAL: &str = "ground_checker";
+
+/// What the visual model adds around the robot: a sky gradient and a 1 m checker on the
+/// ground (plane or height field), so motion and terrain show in a video.
+fn add_scenery(spec: &mut MjSpec) -> Result<(), SimError> {
+    spec.add_texture()
+        .with_name("sky")
+        .with_type(MjtTexture::mjTEXTURE_SKYBOX)
+        .with_builtin(MjtBuiltin::mjBUILTIN_GRADIENT)
+        .with_rgb1([0.62, 0.74, 0.86])
+        .with_rgb2([0.12, 0.16, 0.22])
+        .with_width(512)
+        .with_height(3072);
+    spec.add_texture()
+        .with_name(GROUND_MATERIAL)
+        .with_type(MjtTexture::mjTEXTURE_2D)
+        .with_builtin(MjtBuiltin::mjBUILTIN_CHECKER)
+        .with_rgb1([0.36, 0.40, 0.44])
+        .with_rgb2([0.26, 0.29, 0.33])
+        .with_width(256)
+        .with_height(256);
+    let mat = spec
+        .add_material()
+        .with_name(GROUND_MATERIAL)
+        .with_texrepeat([0.5, 0.5])
+        .with_texuniform(true);
+    mat.set_texture(MjtTextureRoleBase::mjTEXROLE_RGB, GROUND_MATERIAL);
+    let ground = spec.geom_mut(GROUND_GEOM).ok_or(SimError::Build {
+        step: "add scenery",
+        reason: format!("no geom '{GROUND_GEOM}'"),
+    })?;
+    ground.set_material(GROUND_MATERIAL);
+    Ok(())
 }
 
 fn ground_geom_common(geom: &mut MjsGeom) {

@@ -70,9 +70,9 @@ pub struct Args {
     #[arg(long, default_value_t = 20.0)]
     seconds: f64,
     /// Video frame size [px].
-    #[arg(long, default_value_t = 320)]
+    #[arg(long, default_value_t = 640)]
     width: u32,
-    #[arg(long, default_value_t = 240)]
+    #[arg(long, default_value_t = 480)]
     height: u32,
     /// Video frame rate (rounded to a whole number of policy steps per frame).
     #[arg(long, default_value_t = 25.0)]
@@ -160,10 +160,20 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
             return Err(anyhow!("--fps {}: must be positive", o.fps));
         }
         every = (1.0 / (o.fps * dt)).round().max(1.0) as u64;
-        let model = run.env().slots()[0].sim.model();
-        let renderer =
-            Renderer::new(model, o.size.0, o.size.1).map_err(|e| anyhow!("renderer: {e}"))?;
-        let cam = Camera::tracking_named(model, ahc_sim::robot::names::PELVIS)
+        // Drawn on a copy of the scene with the G1's visual meshes; the trial runs on the lean
+        // collision-only model.
+        let visual = run
+            .env()
+            .visual_model()
+            .map_err(|e| anyhow!("visual model: {e}"))?;
+        let renderer = Renderer::with_options(
+            &visual.model,
+            o.size.0,
+            o.size.1,
+            ahc_render::RenderOptions::meshes(),
+        )
+        .map_err(|e| anyhow!("renderer: {e}"))?;
+        let cam = Camera::tracking_named(&visual.model, ahc_sim::robot::names::PELVIS)
             .map_err(|e| anyhow!("camera: {e}"))?;
         camera = Some((renderer, cam));
     }
