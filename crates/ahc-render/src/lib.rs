@@ -21,6 +21,7 @@ pub mod options;
 mod png;
 pub mod renderer;
 mod style;
+pub mod text;
 pub mod video;
 
 pub use camera::{Camera, Target};

@@ -138,6 +138,44 @@ pub struct Played {
     pub frames: usize,
 }
 
+/// Env 0 of `run` drawn from `cam`, with the overlay: simulated time, then the commanded and
+/// the actual base speed (locomotion) or the head height (recovery), then `outcome` if given.
+fn overlaid_frame(
+    r: &mut Renderer,
+    cam: &Camera,
+    run: &PatchRun,
+    task: EvalTask,
+    outcome: Option<&str>,
+) -> Result<ahc_render::Frame> {
+    let env = run.env();
+    let slot = &env.slots()[0];
+    let mut frame = r
+        .render(slot.sim.data(), cam)
+        .map_err(|e| anyhow!("render: {e}"))?;
+    let t = env.steps() as f64 * env.config().sim.policy_dt();
+    let mut lines = vec![format!("t {t:.1} s")];
+    match task {
+        EvalTask::Locomotion => {
+            let (c, v) = (slot.command, slot.sim.state().base_lin_vel_world);
+            lines.push(format!(
+                "cmd {:.2} m/s  v {:.2} m/s",
+                c[0].hypot(c[1]),
+                v[0].hypot(v[1])
+            ));
+        }
+        EvalTask::Recovery => {
+            lines.push(format!("head {:.2} m", env.head_heights()[0]));
+        }
+    }
+    if let Some(o) = outcome {
+        lines.push(o.to_string());
+    }
+    let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
+    let scale = (frame.height / 240).max(1);
+    frame.draw_text(6, 6, &refs, scale, [235, 235, 235]);
+    Ok(frame)
+}
+
 /// Plays one trial of `policy`.
 pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
     if !(o.seconds.is_finite() && o.seconds > 0.0) {
@@ -197,9 +235,7 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
         if let Some((r, cam)) = camera.as_mut()
             && run.env().steps().is_multiple_of(every)
         {
-            let frame = r
-                .render(run.env().slots()[0].sim.data(), cam)
-                .map_err(|e| anyhow!("render: {e}"))?;
+            let frame = overlaid_frame(r, cam, &run, o.task, None)?;
             if let Some(w) = video.as_mut() {
                 w.push(&frame).map_err(|e| anyhow!("video: {e}"))?;
             }
@@ -231,6 +267,18 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
     }
     let outcome =
         run.trials()[0].map_or_else(|| "undecided".to_string(), |t| t.outcome.name().into());
+    // The last state with the outcome, held for a second of video.
+    if let Some((r, cam)) = camera.as_mut() {
+        let frame = overlaid_frame(r, cam, &run, o.task, Some(&outcome))?;
+        for _ in 0..(fps.round() as usize).max(1) {
+            if let Some(w) = video.as_mut() {
+                w.push(&frame).map_err(|e| anyhow!("video: {e}"))?;
+            }
+        }
+        if let Some(v) = view.as_mut() {
+            v.show(&frame)?;
+        }
+    }
     if let Some(v) = view {
         v.close()?;
     }
