@@ -431,7 +431,10 @@ pub fn train_until(
         row.insert("ppo/learning_rate_max".into(), st.learning_rate_range[1]);
         row.insert(
             "ppo/action_std".into(),
-            ac.action_std().iter().map(|v| f64::from(*v)).sum::<f64>() / 20.0,
+            {
+                let std = ac.action_std();
+                std.iter().map(|v| f64::from(*v)).sum::<f64>() / std.len() as f64
+            },
         );
         let steps = (cfg.num_envs * cfg.ppo.steps_per_env) as f64;
         row.insert("perf/steps_per_second".into(), steps / wall);
