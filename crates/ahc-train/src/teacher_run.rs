@@ -429,13 +429,10 @@ pub fn train_until(
         row.insert("ppo/step_undone".into(), f64::from(u8::from(st.undone)));
         row.insert("ppo/learning_rate_min".into(), st.learning_rate_range[0]);
         row.insert("ppo/learning_rate_max".into(), st.learning_rate_range[1]);
-        row.insert(
-            "ppo/action_std".into(),
-            {
-                let std = ac.action_std();
-                std.iter().map(|v| f64::from(*v)).sum::<f64>() / std.len() as f64
-            },
-        );
+        row.insert("ppo/action_std".into(), {
+            let std = ac.action_std();
+            std.iter().map(|v| f64::from(*v)).sum::<f64>() / std.len() as f64
+        });
         let steps = (cfg.num_envs * cfg.ppo.steps_per_env) as f64;
         row.insert("perf/steps_per_second".into(), steps / wall);
         row.insert("perf/collect_seconds".into(), st.collect_seconds);

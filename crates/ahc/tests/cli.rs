@@ -23,15 +23,50 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// The subcommand names a `--help` text lists under "Commands:" (without `help`).
+fn listed_subcommands(help: &str) -> Vec<String> {
+    help.lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(str::to_string)
+        .collect()
+}
+
 #[test]
-fn every_subcommand_has_help() {
+fn every_subcommand_has_help_and_a_readme_row() {
     let (ok, out, _) = ahc(&["--help"]);
     assert!(ok);
-    for sub in ["rollout", "terrain", "robot", "env", "motion", "bench"] {
-        assert!(out.contains(sub), "top-level help lists {sub}");
-        let (ok, out, _) = ahc(&[sub, "--help"]);
-        assert!(ok && out.contains("Usage: ahc"), "{sub} --help: {out}");
+    let top = listed_subcommands(&out);
+    assert!(top.len() >= 17, "top-level help lists {top:?}");
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md")).unwrap();
+    // Every subcommand, and every subcommand of those (bench ...), answers --help.
+    let mut checked = 0;
+    for sub in &top {
+        assert!(
+            readme.contains(&format!("`ahc {sub}")),
+            "README documents no `ahc {sub} ...`"
+        );
+        let (ok, out, err) = ahc(&[sub, "--help"]);
+        assert!(ok && out.contains("Usage: ahc"), "{sub} --help: {out}{err}");
+        checked += 1;
+        for inner in listed_subcommands(&out) {
+            let (ok, out, err) = ahc(&[sub, &inner, "--help"]);
+            assert!(
+                ok && out.contains("Usage: ahc"),
+                "{sub} {inner} --help: {out}{err}"
+            );
+            assert!(
+                readme.contains(&format!("`ahc {sub} {inner}")),
+                "README documents no `ahc {sub} {inner} ...`"
+            );
+            checked += 1;
+        }
     }
+    assert!(checked > top.len(), "no nested subcommand checked");
     let (ok, out, _) = ahc(&["bench", "sim", "--help"]);
     assert!(ok && out.contains("--json"));
 }
