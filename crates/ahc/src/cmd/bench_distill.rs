@@ -14,7 +14,7 @@ use ahc_train::distill_config::DistillConfig;
 use ahc_train::teacher_run::{Preset, apply_overrides};
 use anyhow::{Result, anyhow};
 
-use super::bench_finetune::mean_after_first;
+use super::bench_finetune::{mean_after_first, start_bench};
 use super::pipeline::{Plan, run_stages};
 
 #[derive(clap::Args)]
@@ -37,15 +37,7 @@ pub struct DistillBenchArgs {
 }
 
 pub fn bench_distill(a: DistillBenchArgs) -> Result<()> {
-    if a.iterations < 2 {
-        return Err(anyhow!(
-            "--iterations {}: needs at least 2 (the first is warm-up)",
-            a.iterations
-        ));
-    }
-    if a.out.exists() {
-        std::fs::remove_dir_all(&a.out).map_err(|e| anyhow!("{}: {e}", a.out.display()))?;
-    }
+    start_bench(&a.out, a.iterations)?;
     let (walk, recover) = match (&a.walk, &a.recover) {
         (Some(w), Some(r)) => (w.clone(), r.clone()),
         _ => {

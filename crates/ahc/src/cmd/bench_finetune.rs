@@ -89,16 +89,21 @@ fn mpirun_available() -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
-pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
-    if a.iterations < 2 {
+/// Checks a bench's iteration count (the first is warm-up, so at least 2) and empties `out`.
+pub(crate) fn start_bench(out: &Path, iterations: u64) -> Result<()> {
+    if iterations < 2 {
         return Err(anyhow!(
-            "--iterations {}: needs at least 2 (the first is warm-up)",
-            a.iterations
+            "--iterations {iterations}: needs at least 2 (the first is warm-up)"
         ));
     }
-    if a.out.exists() {
-        std::fs::remove_dir_all(&a.out).map_err(|e| anyhow!("{}: {e}", a.out.display()))?;
+    if out.exists() {
+        std::fs::remove_dir_all(out).map_err(|e| anyhow!("{}: {e}", out.display()))?;
     }
+    Ok(())
+}
+
+pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
+    start_bench(&a.out, a.iterations)?;
     let from = match &a.from {
         Some(f) => f.clone(),
         None => {
