@@ -17,7 +17,9 @@ fn small_disc(activation: Activation, dev: &Device) -> Discriminator {
         disc_activation: activation,
         ..NetConfig::cpu()
     };
-    Discriminator::new(&cfg, IN, dev)
+    // Seeded, not burn's process-global RNG: the finite-difference checks below see the same
+    // weights in every run (an unseeded draw failed the 1 % tolerance once in a while).
+    crate::flat::seeded_init(Discriminator::new(&cfg, IN, dev), 7)
 }
 
 fn max_abs(v: &[f32]) -> f32 {
