@@ -91,6 +91,8 @@ pub struct FinishedEpisode {
     /// The first episode of an env under `random_initial_episode_length`, cut short at a
     /// random time: its time-out is no success, and the episode statistics leave it out.
     pub shortened: bool,
+    /// The force curriculum's upward force during the episode [N] (0 without the curriculum).
+    pub lift_force: f64,
 }
 
 impl FinishedEpisode {
@@ -558,6 +560,7 @@ impl Slot {
                 distance,
                 divergence: self.sim.last_divergence.as_ref().map(|r| r.to_string()),
                 shortened: self.shortened,
+                lift_force: self.lift_force,
             });
             // The VecEnv may move the origin (curriculum) before calling `reset`.
             return;

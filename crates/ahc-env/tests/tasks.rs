@@ -272,6 +272,9 @@ fn force_curriculum_lifts_only_rising_robots_and_decays() {
         env.lift_force(),
         f0 - 20.0
     );
+    let st = env.drain_episodes();
+    assert_eq!((st.count, st.unassisted), (2, 0), "both ran with the force");
+    assert!(st.unassisted_stood_share.is_nan());
 
     // Forces are per env (HoST): a restored state with one env at zero lifts only the other;
     // a file from before per-env forces (one scalar) gives every env that force.
@@ -283,6 +286,12 @@ fn force_curriculum_lifts_only_rising_robots_and_decays() {
     env.step(&[0.0; 40]).unwrap();
     assert_eq!(env.slots()[0].sim.data().xfrc_applied()[pelvis][2], f0);
     assert_eq!(env.slots()[1].sim.data().xfrc_applied()[pelvis][2], 0.0);
+    for _ in 0..4 {
+        env.step(&[0.0; 40]).unwrap();
+    }
+    let st = env.drain_episodes();
+    assert_eq!((st.count, st.unassisted), (2, 1), "env 1 ran at 0 N");
+    assert_eq!(st.unassisted_stood_share, 0.0, "lying, 0.1 s: not stood");
     let old: ahc_env::vec_env::CurriculumState =
         toml::from_str("randomization_level = 0.0\nlift_force = 55.0").unwrap();
     env.restore_curriculum(old).unwrap();

@@ -403,6 +403,26 @@ pub fn train_until(
         );
         row.insert("curriculum/lift_force".into(), cur.lift_force);
         row.insert("episode/stood_share".into(), nan(ep.stood_share));
+        // What the recovery teacher does on its own: the envs whose force curriculum reached
+        // 0 N, and the share of their episodes that stood (NaN when none ended, and for walk).
+        let recover = cfg.env.task == TaskKind::Recover;
+        let zero = cur.lift_forces.iter().filter(|&&f| f == 0.0).count();
+        row.insert(
+            "curriculum/unassisted_env_share".into(),
+            if recover {
+                zero as f64 / cur.lift_forces.len().max(1) as f64
+            } else {
+                f64::NAN
+            },
+        );
+        row.insert(
+            "episode/unassisted_stood_share".into(),
+            if recover {
+                nan(ep.unassisted_stood_share)
+            } else {
+                f64::NAN
+            },
+        );
         // How episodes ended, as shares of those that ended: time-outs (the walk target), and
         // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
         let share = |n: usize| nan(n as f64 / ep.count.max(1) as f64);
