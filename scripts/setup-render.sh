@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
-# Set-up for ahc-render (headless videos of the simulated G1): installs, through apt, what MuJoCo's
-# offscreen rendering needs on EGL without a display (glvnd's libEGL, Mesa's EGL vendor and its
-# GL drivers, with llvmpipe as the software fallback; GBM for the render-node devices) and what
-# the video sinks need (ffmpeg with libx264, ffprobe). Idempotent: when every package is
+# Set-up for ahc-render (headless videos of the simulated G1 and the interactive viewer):
+# installs, through apt, what MuJoCo's offscreen rendering needs on EGL without a display
+# (glvnd's libEGL, Mesa's EGL vendor and its GL drivers, with llvmpipe as the software fallback;
+# GBM for the render-node devices), what the video sinks need (ffmpeg with libx264, ffprobe),
+# and what `ahc play --view` loads at run time (X11's client libraries) with Xvfb for its test. Idempotent: when every package is
 # installed it only checks (dpkg-query, well under a second) and exits.
 #
 #   scripts/setup-render.sh            install what is missing
 #   scripts/setup-render.sh --check    only check; exit 1 naming what is missing
 set -euo pipefail
 
-PACKAGES=(libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1 ffmpeg)
+# The interactive viewer (`ahc play --view`, winit + glutin) loads X11's client libraries at run
+# time; Xvfb gives its test (and a machine without a screen) a display.
+PACKAGES=(libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1 ffmpeg
+  libx11-6 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0 xvfb)
 
 say() { printf 'setup-render: %s\n' "$*"; }
 fail() { printf 'setup-render: error: %s\n' "$*" >&2; exit 1; }

@@ -194,6 +194,10 @@ pub struct Slot {
     pub finished: Option<FinishedEpisode>,
     /// Upward force on the base this step [N] (force curriculum).
     pub lift_force: f64,
+    /// External wrenches by body (`[nbody]` of `[force xyz N, torque xyz N m]`, world frame,
+    /// MuJoCo's `xfrc_applied`), added to the lift each step: the interactive viewer's mouse
+    /// perturbation (`ahc play --view`). Empty (none) in training; not part of a snapshot.
+    pub perturbation: Vec<[f64; 6]>,
     /// Policy steps this episode lasts at most (the time-out); shorter than the task's episode
     /// for the first episode under `random_initial_episode_length`.
     pub step_budget: usize,
@@ -241,6 +245,7 @@ impl Slot {
             truncated: false,
             finished: None,
             lift_force: 0.0,
+            perturbation: Vec::new(),
             step_budget: 0,
             shortened: false,
             halted: false,
@@ -637,7 +642,8 @@ impl Slot {
         }
     }
 
-    /// HoST's upward force on the base while it rises (set by the VecEnv's curriculum).
+    /// HoST's upward force on the base while it rises (set by the VecEnv's curriculum), plus
+    /// the `perturbation` where there is one.
     fn apply_lift(&mut self, sh: &Shared) {
         let pelvis = sh.g1.layout.pelvis;
         let upright = -self.sim.state().gravity[2];
@@ -647,7 +653,14 @@ impl Slot {
             } else {
                 0.0
             };
-        self.sim.data_mut().xfrc_applied_mut()[pelvis] = [0.0, 0.0, f, 0.0, 0.0, 0.0];
+        let xfrc = self.sim.data_mut().xfrc_applied_mut();
+        xfrc[pelvis] = [0.0, 0.0, f, 0.0, 0.0, 0.0];
+        if !self.perturbation.is_empty() {
+            for (b, (row, w)) in xfrc.iter_mut().zip(&self.perturbation).enumerate() {
+                let base = if b == pelvis { f } else { 0.0 };
+                *row = [w[0], w[1], w[2] + base, w[3], w[4], w[5]];
+            }
+        }
     }
 
     /// Random pushes: a horizontal velocity kick every `push.interval` seconds.

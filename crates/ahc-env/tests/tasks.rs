@@ -344,3 +344,37 @@ fn grid_scene_places_envs_on_the_terrain_and_moves_levels() {
     assert!(env.mean_level().is_some());
     assert_ne!(before, after, "origins moved with the curriculum");
 }
+
+#[test]
+fn a_perturbation_pushes_its_body_on_top_of_the_lift() {
+    // The viewer's mouse drag (`Slot::perturbation`): a wrench on the pelvis moves the robot,
+    // and the force curriculum's lift still applies beside it.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.min_uprightness = -2.0;
+    cfg.recover.unactuated = 0.0;
+    let mut plain = VecEnv::new(cfg.clone(), 1, 1, 0).unwrap();
+    let mut pushed = VecEnv::new(cfg, 1, 1, 0).unwrap();
+    let pelvis = 1;
+    let nbody = pushed.slots()[0].sim.data().xfrc_applied().len();
+    let mut wrench = vec![[0.0; 6]; nbody];
+    wrench[pelvis] = [300.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    pushed.slot_mut(0).unwrap().perturbation = wrench;
+    for _ in 0..5 {
+        plain.step(&[0.0; 20]).unwrap();
+        pushed.step(&[0.0; 20]).unwrap();
+    }
+    let lift = pushed.lift_force();
+    assert_eq!(
+        pushed.slots()[0].sim.data().xfrc_applied()[pelvis],
+        [300.0, 0.0, lift, 0.0, 0.0, 0.0]
+    );
+    let vx = |e: &VecEnv| e.slots()[0].sim.state().base_lin_vel_world[0];
+    assert!(
+        vx(&pushed) > vx(&plain) + 0.5,
+        "pushed {} vs {} m/s",
+        vx(&pushed),
+        vx(&plain)
+    );
+}

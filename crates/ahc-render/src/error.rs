@@ -45,6 +45,15 @@ pub enum RenderError {
         value: f64,
         expected: &'static str,
     },
+    /// The interactive viewer needs a window, and there is no display to open one on.
+    #[error(
+        "the viewer needs a display (DISPLAY or WAYLAND_DISPLAY is not set): write a video with \
+         --video FILE.mp4 instead, or run under Xvfb (xvfb-run ahc play ... --view)"
+    )]
+    NoDisplay,
+    /// MuJoCo's interactive viewer failed to open its window or to draw.
+    #[error("viewer: {reason} (X11's client libraries and Mesa are needed: {SETUP_HINT})")]
+    Viewer { reason: String },
     /// MuJoCo's renderer failed while drawing or reading the pixels back.
     #[error("rendering failed: {reason}")]
     Draw { reason: String },

@@ -9,6 +9,8 @@
 //!   \[m\], azimuth and elevation \[deg\].
 //! - [`VideoWriter`]: MP4 through `ffmpeg` (libx264, yuv420p) or GIF through the `gif` crate,
 //!   chosen by extension; [`write_png`] for one frame. All files are written atomically.
+//! - [`LiveViewer`]: MuJoCo's interactive viewer on a live trial (orbit camera, mouse
+//!   perturbation, pause and slow motion), where a display exists.
 //!
 //! System packages (EGL, Mesa, ffmpeg): `scripts/setup-render.sh`.
 
@@ -23,6 +25,7 @@ pub mod renderer;
 mod style;
 pub mod text;
 pub mod video;
+pub mod viewer;
 
 pub use camera::{Camera, Target};
 pub use error::{RenderError, Result};
@@ -31,3 +34,4 @@ pub use options::RenderOptions;
 pub use png::write_png;
 pub use renderer::Renderer;
 pub use video::{GifWriter, Mp4Writer, VideoWriter};
+pub use viewer::{Controls, LiveViewer};

@@ -213,7 +213,34 @@ pub const GROUND_MATERIAL: &str = "ground_checker";
 
 /// What the visual model adds around the robot: a sky gradient and a 1 m checker on the
 /// ground (plane or height field), so motion and terrain show in a video.
+/// The visual copy's camera that follows the robot (`trackcom` on the pelvis) from the
+/// renderer's default view: 2.4 m away, azimuth 135 deg (front right), elevation -15 deg. In
+/// MuJoCo's viewer `]` switches to it.
+pub const FOLLOW_CAMERA: &str = "follow";
+
+fn add_follow_camera(spec: &mut MjSpec) -> Result<(), SimError> {
+    use crate::math::{quat_from_axis_angle, quat_mul};
+    let (d, az, el) = (2.4f64, 135f64.to_radians(), (-15f64).to_radians());
+    let forward = [el.cos() * az.cos(), el.cos() * az.sin(), el.sin()];
+    // MuJoCo's camera looks along its -z with +y up: a quarter turn about x looks along +y,
+    // tilted by the elevation, then turned about z to the azimuth.
+    let tilt = quat_from_axis_angle([1.0, 0.0, 0.0], std::f64::consts::FRAC_PI_2 + el);
+    let turn = quat_from_axis_angle([0.0, 0.0, 1.0], az - std::f64::consts::FRAC_PI_2);
+    let pelvis = spec.body_mut(robot::names::PELVIS).ok_or(SimError::Build {
+        step: "add the follow camera",
+        reason: format!("no body '{}'", robot::names::PELVIS),
+    })?;
+    pelvis
+        .add_camera()
+        .with_name(FOLLOW_CAMERA)
+        .with_mode(MjtCamLight::mjCAMLIGHT_TRACKCOM)
+        .with_pos([-d * forward[0], -d * forward[1], -d * forward[2] - 0.1])
+        .with_quat(quat_mul(&turn, &tilt));
+    Ok(())
+}
+
 fn add_scenery(spec: &mut MjSpec) -> Result<(), SimError> {
+    add_follow_camera(spec)?;
     spec.add_texture()
         .with_name("sky")
         .with_type(MjtTexture::mjTEXTURE_SKYBOX)

@@ -5,7 +5,6 @@
 
 mod cmd;
 mod io;
-mod live_view;
 mod policy;
 mod scene;
 

@@ -57,6 +57,7 @@ fn video_on_plane(
             seed: 0,
             video: Some(video),
             view: false,
+            hold: None,
             size: (320, 240),
             fps: 25.0,
             randomization,

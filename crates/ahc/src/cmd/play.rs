@@ -1,9 +1,10 @@
 //! `ahc play --policy RUN [--terrain plane|slope|hurdle|discrete] [--task locomotion|recovery]
 //! [--video out.mp4|out.gif] [--view] [--accel out.png]`: one trial of the paper's Table 1
 //! protocol with a trained policy (1 env on one 8 m x 8 m evaluation patch), rendered headless
-//! through MuJoCo's offscreen renderer (EGL) into an MP4 or GIF and/or shown live in a window
-//! where a display exists (`crate::live_view`), and the hip and knee joint accelerations over
-//! the trial (the paper's joint-acceleration figure) as PNG plus CSV.
+//! through MuJoCo's offscreen renderer (EGL) into an MP4 or GIF and/or run live in MuJoCo's
+//! interactive viewer where a display exists (`ahc_render::LiveViewer`: camera, pause, slow
+//! motion, mouse perturbation), and the hip and knee joint accelerations over the trial (the
+//! paper's joint-acceleration figure) as PNG plus CSV.
 //!
 //! The default task follows the policy: a walking teacher walks, a recovery teacher gets up, a
 //! student (distilled or fine-tuned) does recovery (it stands up, then holds the stand; give
@@ -14,7 +15,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use ahc_eval::{EvalConfig, EvalPolicy, PatchRun};
-use ahc_render::{Camera, Renderer, VideoWriter};
+use std::time::{Duration, Instant};
+
+use ahc_render::{Camera, LiveViewer, Renderer, VideoWriter};
 use ahc_report::{Chart, Series};
 use ahc_terrain::{EvalTask, TerrainKind};
 use anyhow::{Result, anyhow};
@@ -60,9 +63,15 @@ pub struct Args {
     /// Video file (.mp4 through ffmpeg, or .gif).
     #[arg(long)]
     video: Option<PathBuf>,
-    /// Show the trial live in a window (needs a display; ffplay from Debian's ffmpeg).
+    /// Run the trial live in MuJoCo's interactive viewer (needs a display): orbit camera,
+    /// pause (space), slow motion (- =), push the robot with the mouse (double click a body,
+    /// Ctrl + Alt + drag); F1 lists the viewer's keys.
     #[arg(long)]
     view: bool,
+    /// With --view: keep the final state on screen this many seconds after the trial (default:
+    /// until the window is closed).
+    #[arg(long)]
+    hold: Option<f64>,
     /// Hip and knee joint accelerations over the trial: a PNG (and a CSV beside it).
     #[arg(long)]
     accel: Option<PathBuf>,
@@ -92,8 +101,10 @@ pub struct PlayOptions<'a> {
     pub seconds: f64,
     pub seed: u64,
     pub video: Option<&'a Path>,
-    /// Show the frames live in a window too.
+    /// Show the trial live in MuJoCo's viewer.
     pub view: bool,
+    /// How long the viewer keeps the final state on screen [s] (None: until closed).
+    pub hold: Option<f64>,
     pub size: (u32, u32),
     pub fps: f64,
     /// The trial's domain randomization (the paper's table, or off).
@@ -138,20 +149,11 @@ pub struct Played {
     pub frames: usize,
 }
 
-/// Env 0 of `run` drawn from `cam`, with the overlay: simulated time, then the commanded and
-/// the actual base speed (locomotion) or the head height (recovery), then `outcome` if given.
-fn overlaid_frame(
-    r: &mut Renderer,
-    cam: &Camera,
-    run: &PatchRun,
-    task: EvalTask,
-    outcome: Option<&str>,
-) -> Result<ahc_render::Frame> {
+/// What the overlay and the viewer's panel say of env 0: simulated time, then the commanded
+/// and the actual base speed (locomotion) or the head height (recovery), then `outcome`.
+fn status_lines(run: &PatchRun, task: EvalTask, outcome: Option<&str>) -> Vec<String> {
     let env = run.env();
     let slot = &env.slots()[0];
-    let mut frame = r
-        .render(slot.sim.data(), cam)
-        .map_err(|e| anyhow!("render: {e}"))?;
     let t = env.steps() as f64 * env.config().sim.policy_dt();
     let mut lines = vec![format!("t {t:.1} s")];
     match task {
@@ -170,10 +172,117 @@ fn overlaid_frame(
     if let Some(o) = outcome {
         lines.push(o.to_string());
     }
+    lines
+}
+
+/// Env 0 of `run` drawn from `cam`, with [`status_lines`] as overlay.
+fn overlaid_frame(
+    r: &mut Renderer,
+    cam: &Camera,
+    run: &PatchRun,
+    task: EvalTask,
+    outcome: Option<&str>,
+) -> Result<ahc_render::Frame> {
+    let mut frame = r
+        .render(run.env().slots()[0].sim.data(), cam)
+        .map_err(|e| anyhow!("render: {e}"))?;
+    let lines = status_lines(run, task, outcome);
     let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
     let scale = (frame.height / 240).max(1);
     frame.draw_text(6, 6, &refs, scale, [235, 235, 235]);
     Ok(frame)
+}
+
+/// The live trial in MuJoCo's viewer: paced to real time times the panel's speed, held while
+/// paused, the mouse perturbation applied to env 0. Drawing is decoupled from stepping: a
+/// frame every [`Viewing::FRAME`] at most, and as many policy steps between frames as the
+/// clock allows (software OpenGL draws the meshes at a few frames per second on 2 cores).
+struct Viewing {
+    viewer: LiveViewer,
+    /// When the trial started, for the real-time factor.
+    start: Instant,
+    /// Simulated seconds the clock allows before the next step may run.
+    budget: f64,
+    /// When `budget` was last advanced.
+    tick: Instant,
+    /// When the next frame is due.
+    next_frame: Instant,
+}
+
+impl Viewing {
+    /// Wall time between frames (30 per second at most).
+    const FRAME: Duration = Duration::from_millis(33);
+    /// Simulated time the clock may bank after slow frames [s]: no rushing to catch up.
+    const MAX_BUDGET: f64 = 0.25;
+
+    fn new(viewer: LiveViewer) -> Self {
+        let now = Instant::now();
+        Self {
+            viewer,
+            start: now,
+            budget: 0.0,
+            tick: now,
+            next_frame: now,
+        }
+    }
+
+    /// Draws env 0 when a frame is due and waits until the clock allows the next policy step
+    /// of `dt` seconds; false once the window was closed.
+    fn before_step(&mut self, run: &mut PatchRun, task: EvalTask, dt: f64) -> Result<bool> {
+        loop {
+            let now = Instant::now();
+            let c = self.viewer.controls();
+            if !c.paused {
+                self.budget += now.duration_since(self.tick).as_secs_f64() * c.speed;
+                self.budget = self.budget.min(Self::MAX_BUDGET);
+            }
+            self.tick = now;
+            if now >= self.next_frame {
+                let status = status_lines(run, task, None).join("\n");
+                let (qpos, qvel, time) = {
+                    let d = run.env().slots()[0].sim.data();
+                    (d.qpos().to_vec(), d.qvel().to_vec(), d.time())
+                };
+                let wrench = self
+                    .viewer
+                    .show(&qpos, &qvel, time, &status)
+                    .map_err(|e| anyhow!("{e}"))?;
+                if !self.viewer.running() {
+                    return Ok(false);
+                }
+                if let Some(slot) = run.env_mut().slot_mut(0) {
+                    slot.perturbation = wrench;
+                }
+                self.next_frame = Instant::now() + Self::FRAME;
+                continue;
+            }
+            if self.budget >= dt {
+                self.budget -= dt;
+                return Ok(true);
+            }
+            let wait = if c.paused {
+                Self::FRAME
+            } else {
+                Duration::from_secs_f64((dt - self.budget) / c.speed)
+            };
+            std::thread::sleep(wait.min(self.next_frame - now));
+        }
+    }
+
+    /// Keeps the final state on screen for `hold` seconds (None: until the window closes).
+    fn hold(&mut self, run: &PatchRun, task: EvalTask, outcome: &str, hold: Option<f64>) -> Result<()> {
+        let status = status_lines(run, task, Some(outcome)).join("\n");
+        let d = run.env().slots()[0].sim.data();
+        let (qpos, qvel, time) = (d.qpos().to_vec(), d.qvel().to_vec(), d.time());
+        let end = hold.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0)));
+        while self.viewer.running() && end.is_none_or(|e| Instant::now() < e) {
+            self.viewer
+                .show(&qpos, &qvel, time, &status)
+                .map_err(|e| anyhow!("{e}"))?;
+            std::thread::sleep(Duration::from_millis(15));
+        }
+        Ok(())
+    }
 }
 
 /// Plays one trial of `policy`.
@@ -193,17 +302,22 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
     let dt = run.env().config().sim.policy_dt();
     let mut camera = None;
     let mut every = 1;
-    if o.video.is_some() || o.view {
+    // Drawn on a copy of the scene with the G1's visual meshes; the trial runs on the lean
+    // collision-only model.
+    let visual = if o.video.is_some() || o.view {
+        Some(
+            run.env()
+                .visual_model()
+                .map_err(|e| anyhow!("visual model: {e}"))?,
+        )
+    } else {
+        None
+    };
+    if let (Some(_), Some(visual)) = (o.video, &visual) {
         if !(o.fps.is_finite() && o.fps > 0.0) {
             return Err(anyhow!("--fps {}: must be positive", o.fps));
         }
         every = (1.0 / (o.fps * dt)).round().max(1.0) as u64;
-        // Drawn on a copy of the scene with the G1's visual meshes; the trial runs on the lean
-        // collision-only model.
-        let visual = run
-            .env()
-            .visual_model()
-            .map_err(|e| anyhow!("visual model: {e}"))?;
         let renderer = Renderer::with_options(
             &visual.model,
             o.size.0,
@@ -222,28 +336,34 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
             Some(VideoWriter::create(path, fps).map_err(|e| anyhow!("{}: {e}", path.display()))?)
         }
     };
-    let mut view = if o.view {
-        Some(crate::live_view::LiveView::open(
-            o.size.0, o.size.1, fps, "ahc play",
-        )?)
-    } else {
-        None
+    let mut view = match (o.view, &visual) {
+        (true, Some(visual)) => {
+            let b = run.env().slots()[0].sim.state().base_pos;
+            let viewer = LiveViewer::open(
+                &visual.model,
+                "ahc play (MuJoCo viewer)",
+                [b[0], b[1], b[2] - 0.1],
+            )
+            .map_err(|e| anyhow!("--view: {e}"))?;
+            Some(Viewing::new(viewer))
+        }
+        _ => None,
     };
     let mut trace = Vec::new();
     let max_steps = (o.seconds / dt).round().max(1.0) as u64;
     while run.remaining() > 0 && run.env().steps() < max_steps {
+        if let Some(v) = view.as_mut()
+            && !v.before_step(&mut run, o.task, dt)?
+        {
+            eprintln!("window closed: trial stopped");
+            break;
+        }
         if let Some((r, cam)) = camera.as_mut()
             && run.env().steps().is_multiple_of(every)
         {
             let frame = overlaid_frame(r, cam, &run, o.task, None)?;
             if let Some(w) = video.as_mut() {
                 w.push(&frame).map_err(|e| anyhow!("video: {e}"))?;
-            }
-            if let Some(v) = view.as_mut()
-                && !v.show(&frame)?
-            {
-                eprintln!("window closed: trial stopped");
-                break;
             }
         }
         run.step(policy).map_err(|e| anyhow!("{e}"))?;
@@ -275,12 +395,18 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
                 w.push(&frame).map_err(|e| anyhow!("video: {e}"))?;
             }
         }
-        if let Some(v) = view.as_mut() {
-            v.show(&frame)?;
-        }
     }
-    if let Some(v) = view {
-        v.close()?;
+    if let Some(v) = view.as_mut() {
+        let played = run.env().steps() as f64 * dt;
+        eprintln!(
+            "trial over: {outcome} after {played:.2} s ({:.2} x real time, pauses included); {}",
+            played / v.start.elapsed().as_secs_f64(),
+            match o.hold {
+                Some(s) => format!("the viewer closes in {s} s"),
+                None => "close the viewer window to exit".into(),
+            }
+        );
+        v.hold(&run, o.task, &outcome, o.hold)?;
     }
     let (path, frames) = match video {
         Some(w) => {
@@ -364,6 +490,7 @@ pub fn run(a: Args) -> Result<()> {
             randomization: a.randomization,
             video: a.video.as_deref(),
             view: a.view,
+            hold: a.hold,
             size: (a.width, a.height),
             fps: a.fps,
         },
