@@ -3,7 +3,8 @@
 # installs, through apt, what MuJoCo's offscreen rendering needs on EGL without a display
 # (glvnd's libEGL, Mesa's EGL vendor and its GL drivers, with llvmpipe as the software fallback;
 # GBM for the render-node devices), what the video sinks need (ffmpeg with libx264, ffprobe),
-# and what `ahc play --view` loads at run time (X11's client libraries) with Xvfb for its test. Idempotent: when every package is
+# and what `ahc play --view` loads at run time (X11's client libraries) with Xvfb and xdotool for
+# its tests. Idempotent: when every package is
 # installed it only checks (dpkg-query, well under a second) and exits.
 #
 #   scripts/setup-render.sh            install what is missing
@@ -11,9 +12,10 @@
 set -euo pipefail
 
 # The interactive viewer (`ahc play --view`, winit + glutin) loads X11's client libraries at run
-# time; Xvfb gives its test (and a machine without a screen) a display.
+# time; Xvfb gives its tests (and a machine without a screen) a display, xdotool their keys and
+# mouse.
 PACKAGES=(libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1 ffmpeg
-  libx11-6 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0 xvfb)
+  libx11-6 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0 xvfb xdotool)
 
 say() { printf 'setup-render: %s\n' "$*"; }
 fail() { printf 'setup-render: error: %s\n' "$*" >&2; exit 1; }

@@ -149,6 +149,9 @@ impl LiveViewer {
 
 /// The "ahc play" panel: pause, speed and the caller's status; space, `-` and `=` as keys.
 fn panel(ui: &mut egui::Ui, c: &mut Controls, status: &str) {
+    // While a widget has the keyboard focus (after a click on the checkbox, say), egui gives
+    // the keys to it: space would toggle the checkbox twice.
+    let free = ui.ctx().memory(|m| m.focused().is_none());
     let (space, slower, faster) = ui.ctx().input(|i| {
         (
             i.key_pressed(egui::Key::Space),
@@ -156,13 +159,13 @@ fn panel(ui: &mut egui::Ui, c: &mut Controls, status: &str) {
             i.key_pressed(egui::Key::Equals) || i.key_pressed(egui::Key::Plus),
         )
     });
-    if space {
+    if free && space {
         c.paused = !c.paused;
     }
-    if slower {
+    if free && slower {
         c.speed = (c.speed / 2.0).max(Controls::MIN_SPEED);
     }
-    if faster {
+    if free && faster {
         c.speed = (c.speed * 2.0).min(1.0);
     }
     egui::Window::new("ahc play")

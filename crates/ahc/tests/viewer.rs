@@ -1,7 +1,9 @@
 //! `ahc play --view`: MuJoCo's interactive viewer on a live trial, under Xvfb (Debian's xvfb,
-//! installed by scripts/setup-render.sh). The screen is grabbed with ffmpeg's x11grab while the
-//! viewer holds the trial's final state, and the grab must show the robot: the G1's silver
-//! meshes are the only bright grey in the scene (the sky is blue, the floor dark grey).
+//! installed by scripts/setup-render.sh). The screen is grabbed with ffmpeg's x11grab: it must
+//! show the robot (the G1's silver meshes are the only bright grey in the scene: the sky is
+//! blue, the floor dark grey); keys and the mouse come from xdotool, as a person would give
+//! them: `]` follows the robot, space pauses, and a Ctrl + Alt drag on the torso pushes the
+//! walker over.
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
@@ -21,9 +23,15 @@ impl Drop for Killed {
 const W: u32 = 1280;
 const H: u32 = 800;
 
-fn start_xvfb() -> (Killed, String) {
-    // A display number of this process's own, so parallel test runs do not meet.
-    let n = 100 + std::process::id() % 400;
+fn start_xvfb(k: u32) -> (Killed, String) {
+    // A display number no other X server holds (its lock file names it), starting from one of
+    // this process's own (and test's own), so parallel runs do not meet.
+    let mut n = 100 + (std::process::id() % 200) * 2 + k;
+    while Path::new(&format!("/tmp/.X{n}-lock")).exists()
+        || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
+    {
+        n += 2;
+    }
     let display = format!(":{n}");
     let xvfb = Command::new("Xvfb")
         .args([&display, "-screen", "0", &format!("{W}x{H}x24"), "-nolisten", "tcp"])
@@ -44,13 +52,18 @@ fn start_xvfb() -> (Killed, String) {
 /// 200..920 of the screen, between the viewer's own menu (200 px on the left) and the
 /// "ahc play" panel (top right), whose text is bright grey too.
 fn robot_share(png: &Path) -> f64 {
-    let dec = png::Decoder::new(std::fs::File::open(png).unwrap());
+    grey_share(&std::fs::read(png).unwrap(), 200, 920, 150)
+}
+
+/// Share of the grey pixels brighter than `min` (of 255) in columns `x0..x1` of a PNG image.
+fn grey_share(png: &[u8], x0: usize, x1: usize, min: i32) -> f64 {
+    let dec = png::Decoder::new(std::io::Cursor::new(png));
     let mut reader = dec.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut buf).unwrap();
     let ch = info.color_type.samples();
     let px = &buf[..info.buffer_size()];
-    let (x0, x1) = (200, 920);
+    let x1 = x1.min(info.width as usize);
     let n = (x1 - x0) * info.height as usize;
     let grey = px
         .chunks(ch)
@@ -59,7 +72,7 @@ fn robot_share(png: &Path) -> f64 {
         .map(|(_, p)| p)
         .filter(|p| {
             let (r, g, b) = (i32::from(p[0]), i32::from(p[1]), i32::from(p[2]));
-            r.min(g).min(b) > 150 && r.max(g).max(b) - r.min(g).min(b) < 25
+            r.min(g).min(b) > min && r.max(g).max(b) - r.min(g).min(b) < 25
         })
         .count();
     grey as f64 / n as f64
@@ -68,7 +81,7 @@ fn robot_share(png: &Path) -> f64 {
 #[test]
 fn the_viewer_shows_the_robot_under_xvfb() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let (_xvfb, display) = start_xvfb();
+    let (_xvfb, display) = start_xvfb(0);
     let mut play = Killed(
         Command::new(env!("CARGO_BIN_EXE_ahc"))
             .args(["play", "--policy"])
@@ -133,4 +146,132 @@ fn without_a_display_the_viewer_says_so_and_points_at_video() {
         err.contains("needs a display") && err.contains("--video"),
         "{err}"
     );
+}
+
+fn xdotool(display: &str, args: &[&str]) -> String {
+    let out = Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", display)
+        .output()
+        .expect("xdotool (Debian package xdotool): run scripts/setup-render.sh");
+    assert!(out.status.success(), "xdotool {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The "ahc play" panel (top right of the 1280 x 720 window) as PNG bytes.
+fn grab_panel(display: &str) -> Vec<u8> {
+    grab(display, "crop=340:170:928:12")
+}
+
+/// A region of the screen (ffmpeg's `crop=w:h:x:y`) as PNG bytes.
+fn grab(display: &str, crop: &str) -> Vec<u8> {
+    let out = Command::new("ffmpeg")
+        .args(["-loglevel", "error", "-f", "x11grab"])
+        .args(["-video_size", &format!("{W}x{H}"), "-i", display])
+        .args(["-frames:v", "1", "-vf", crop, "-f", "image2pipe"])
+        .args(["-vcodec", "png", "-"])
+        .output()
+        .expect("ffmpeg");
+    assert!(out.status.success() && !out.stdout.is_empty(), "x11grab failed");
+    out.stdout
+}
+
+/// Whether the panel stands still over a second (the trial is paused).
+fn panel_still(display: &str) -> bool {
+    let a = grab_panel(display);
+    std::thread::sleep(Duration::from_millis(1000));
+    grab_panel(display) == a
+}
+
+/// Presses `key` once and waits up to 10 s for `done` to say it took effect: under a loaded
+/// machine the viewer draws a few frames per second and handles the key a while later.
+fn press_and_wait(display: &str, key: &str, done: impl Fn() -> bool) -> bool {
+    xdotool(display, &["key", key]);
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_secs(10) {
+        if done() {
+            return true;
+        }
+    }
+    false
+}
+
+#[test]
+fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let (_xvfb, display) = start_xvfb(1);
+    let mut play = Killed(
+        Command::new(env!("CARGO_BIN_EXE_ahc"))
+            .args(["play", "--policy"])
+            .arg(root.join("policies/walk-teacher"))
+            .args(["--randomization", "off", "--view", "--seconds", "60", "--hold", "0"])
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap(),
+    );
+    let stderr = BufReader::new(play.0.stderr.take().unwrap());
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in stderr.lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let wid = xdotool(&display, &["search", "--sync", "--name", "ahc play"]);
+    let wid = wid.lines().next().expect("the viewer's window").to_string();
+    std::thread::sleep(Duration::from_secs(1));
+    // No window manager under Xvfb: give the window the keyboard focus by hand.
+    xdotool(&display, &["windowfocus", "--sync", &wid]);
+    xdotool(&display, &["mousemove", "640", "400"]);
+    std::thread::sleep(Duration::from_millis(500));
+    // The follow camera keeps the chest at (640, 250) of the window: wait until it is there
+    // (measured: grey at 145-156 of 255 there in the follow view; sky or a dark floor in the
+    // free view).
+    let chest = || grey_share(&grab(&display, "crop=40:40:620:230"), 0, 40, 120) > 0.5;
+    assert!(
+        press_and_wait(&display, "bracketright", chest),
+        "] did not switch to the follow camera"
+    );
+    assert!(
+        press_and_wait(&display, "space", || panel_still(&display)),
+        "space did not pause the trial"
+    );
+    assert!(
+        press_and_wait(&display, "space", || !panel_still(&display)),
+        "space did not resume the trial"
+    );
+    // Select the chest, then pull it sideways and hold it there for 3 s. The viewer times a
+    // double click (250 ms) when it handles the events, once per frame: on a loaded machine a
+    // frame can fall between the two clicks, so a missed selection is tried again.
+    let mut over = None;
+    for _ in 0..3 {
+        xdotool(&display, &["mousemove", "640", "250"]);
+        xdotool(&display, &["click", "--repeat", "2", "--delay", "60", "1"]);
+        std::thread::sleep(Duration::from_millis(500));
+        xdotool(&display, &["keydown", "ctrl", "keydown", "alt", "mousedown", "1"]);
+        for _ in 0..20 {
+            xdotool(&display, &["mousemove_relative", "--", "15", "0"]);
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        std::thread::sleep(Duration::from_secs(3));
+        xdotool(&display, &["mouseup", "1", "keyup", "alt", "keyup", "ctrl"]);
+        let t0 = Instant::now();
+        while over.is_none() && t0.elapsed() < Duration::from_secs(6) {
+            over = rx
+                .recv_timeout(Duration::from_secs(1))
+                .ok()
+                .filter(|l| l.starts_with("trial over:"));
+        }
+        if over.is_some() {
+            break;
+        }
+    }
+    // Undisturbed, this walker reaches the protocol's 20 s time-out (`time_out`; measured
+    // with the perturbation left out of the trial): the push ended the trial.
+    let over = over.expect("no push ended the trial");
+    assert!(over.contains("terminated"), "{over}");
 }
