@@ -34,7 +34,14 @@ fn start_xvfb(k: u32) -> (Killed, String) {
     }
     let display = format!(":{n}");
     let xvfb = Command::new("Xvfb")
-        .args([&display, "-screen", "0", &format!("{W}x{H}x24"), "-nolisten", "tcp"])
+        .args([
+            &display,
+            "-screen",
+            "0",
+            &format!("{W}x{H}x24"),
+            "-nolisten",
+            "tcp",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -42,7 +49,10 @@ fn start_xvfb(k: u32) -> (Killed, String) {
     let socket = format!("/tmp/.X11-unix/X{n}");
     let t0 = Instant::now();
     while !Path::new(&socket).exists() {
-        assert!(t0.elapsed() < Duration::from_secs(20), "Xvfb {display} did not start");
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "Xvfb {display} did not start"
+        );
         std::thread::sleep(Duration::from_millis(100));
     }
     (Killed(xvfb), display)
@@ -86,7 +96,15 @@ fn the_viewer_shows_the_robot_under_xvfb() {
         Command::new(env!("CARGO_BIN_EXE_ahc"))
             .args(["play", "--policy"])
             .arg(root.join("policies/walk-teacher"))
-            .args(["--randomization", "off", "--view", "--seconds", "0.5", "--hold", "20"])
+            .args([
+                "--randomization",
+                "off",
+                "--view",
+                "--seconds",
+                "0.5",
+                "--hold",
+                "20",
+            ])
             .env("DISPLAY", &display)
             .env_remove("WAYLAND_DISPLAY")
             .stdout(Stdio::null())
@@ -105,7 +123,10 @@ fn the_viewer_shows_the_robot_under_xvfb() {
             break;
         }
     }
-    assert!(said.contains("trial over: "), "ahc play --view said:\n{said}");
+    assert!(
+        said.contains("trial over: "),
+        "ahc play --view said:\n{said}"
+    );
     assert!(said.contains("x real time"), "{said}");
     let out = std::env::temp_dir().join(format!("ahc-viewer-{}.png", std::process::id()));
     let grab = Command::new("ffmpeg")
@@ -154,7 +175,11 @@ fn xdotool(display: &str, args: &[&str]) -> String {
         .env("DISPLAY", display)
         .output()
         .expect("xdotool (Debian package xdotool): run scripts/setup-render.sh");
-    assert!(out.status.success(), "xdotool {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "xdotool {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
@@ -172,7 +197,10 @@ fn grab(display: &str, crop: &str) -> Vec<u8> {
         .args(["-vcodec", "png", "-"])
         .output()
         .expect("ffmpeg");
-    assert!(out.status.success() && !out.stdout.is_empty(), "x11grab failed");
+    assert!(
+        out.status.success() && !out.stdout.is_empty(),
+        "x11grab failed"
+    );
     out.stdout
 }
 
@@ -204,7 +232,15 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
         Command::new(env!("CARGO_BIN_EXE_ahc"))
             .args(["play", "--policy"])
             .arg(root.join("policies/walk-teacher"))
-            .args(["--randomization", "off", "--view", "--seconds", "60", "--hold", "0"])
+            .args([
+                "--randomization",
+                "off",
+                "--view",
+                "--seconds",
+                "60",
+                "--hold",
+                "0",
+            ])
             .env("DISPLAY", &display)
             .env_remove("WAYLAND_DISPLAY")
             .stdout(Stdio::null())
@@ -252,7 +288,10 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
         xdotool(&display, &["mousemove", "640", "250"]);
         xdotool(&display, &["click", "--repeat", "2", "--delay", "60", "1"]);
         std::thread::sleep(Duration::from_millis(500));
-        xdotool(&display, &["keydown", "ctrl", "keydown", "alt", "mousedown", "1"]);
+        xdotool(
+            &display,
+            &["keydown", "ctrl", "keydown", "alt", "mousedown", "1"],
+        );
         for _ in 0..20 {
             xdotool(&display, &["mousemove_relative", "--", "15", "0"]);
             std::thread::sleep(Duration::from_millis(50));

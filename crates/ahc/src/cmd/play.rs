@@ -270,7 +270,13 @@ impl Viewing {
     }
 
     /// Keeps the final state on screen for `hold` seconds (None: until the window closes).
-    fn hold(&mut self, run: &PatchRun, task: EvalTask, outcome: &str, hold: Option<f64>) -> Result<()> {
+    fn hold(
+        &mut self,
+        run: &PatchRun,
+        task: EvalTask,
+        outcome: &str,
+        hold: Option<f64>,
+    ) -> Result<()> {
         let status = status_lines(run, task, Some(outcome)).join("\n");
         let d = run.env().slots()[0].sim.data();
         let (qpos, qvel, time) = (d.qpos().to_vec(), d.qvel().to_vec(), d.time());

@@ -48,7 +48,7 @@ pub fn write_report(
                     seed: 0,
                     video: None,
                     view: false,
-            hold: None,
+                    hold: None,
                     size: (0, 0),
                     fps: 0.0,
                     randomization: super::eval::RandomizationArg::Table,
