@@ -60,8 +60,8 @@ pub struct EpisodeStats {
     /// Episodes that had no upward force (the force curriculum's at 0 N for their env).
     pub unassisted: usize,
     /// Share of `unassisted` episodes that stood (as `stood_share`): what the recovery teacher
-    /// does on its own; NaN when there were none.
-    pub unassisted_stood_share: f64,
+    /// does on its own; None when there were none.
+    pub unassisted_stood_share: Option<f64>,
     /// First episodes cut short by `random_initial_episode_length`, left out of every
     /// statistic above (`count` included).
     pub shortened: usize,
@@ -720,11 +720,13 @@ impl VecEnv {
             / n;
         let unassisted: Vec<_> = eps.iter().filter(|e| e.lift_force == 0.0).collect();
         st.unassisted = unassisted.len();
-        st.unassisted_stood_share = unassisted
-            .iter()
-            .filter(|e| e.succeeded(TaskKind::Recover))
-            .count() as f64
-            / unassisted.len() as f64;
+        st.unassisted_stood_share = (!unassisted.is_empty()).then(|| {
+            unassisted
+                .iter()
+                .filter(|e| e.succeeded(TaskKind::Recover))
+                .count() as f64
+                / unassisted.len() as f64
+        });
         st
     }
 }

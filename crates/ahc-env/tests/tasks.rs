@@ -274,7 +274,7 @@ fn force_curriculum_lifts_only_rising_robots_and_decays() {
     );
     let st = env.drain_episodes();
     assert_eq!((st.count, st.unassisted), (2, 0), "both ran with the force");
-    assert!(st.unassisted_stood_share.is_nan());
+    assert_eq!(st.unassisted_stood_share, None);
 
     // Forces are per env (HoST): a restored state with one env at zero lifts only the other;
     // a file from before per-env forces (one scalar) gives every env that force.
@@ -291,7 +291,11 @@ fn force_curriculum_lifts_only_rising_robots_and_decays() {
     }
     let st = env.drain_episodes();
     assert_eq!((st.count, st.unassisted), (2, 1), "env 1 ran at 0 N");
-    assert_eq!(st.unassisted_stood_share, 0.0, "lying, 0.1 s: not stood");
+    assert_eq!(
+        st.unassisted_stood_share,
+        Some(0.0),
+        "lying, 0.1 s: not stood"
+    );
     let old: ahc_env::vec_env::CurriculumState =
         toml::from_str("randomization_level = 0.0\nlift_force = 55.0").unwrap();
     env.restore_curriculum(old).unwrap();

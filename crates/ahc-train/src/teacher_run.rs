@@ -418,7 +418,7 @@ pub fn train_until(
         row.insert(
             "episode/unassisted_stood_share".into(),
             if recover {
-                nan(ep.unassisted_stood_share)
+                ep.unassisted_stood_share.unwrap_or(f64::NAN)
             } else {
                 f64::NAN
             },
