@@ -88,30 +88,28 @@ fn grey_share(png: &[u8], x0: usize, x1: usize, min: i32) -> f64 {
     grey as f64 / n as f64
 }
 
-#[test]
-fn the_viewer_shows_the_robot_under_xvfb() {
+/// `ahc play --view` of the shipped walker (nominal robot) on `display`, stderr piped.
+fn play_in_viewer(display: &str, seconds: &str, hold: &str) -> Killed {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let (_xvfb, display) = start_xvfb(0);
-    let mut play = Killed(
+    Killed(
         Command::new(env!("CARGO_BIN_EXE_ahc"))
             .args(["play", "--policy"])
             .arg(root.join("policies/walk-teacher"))
-            .args([
-                "--randomization",
-                "off",
-                "--view",
-                "--seconds",
-                "0.5",
-                "--hold",
-                "20",
-            ])
-            .env("DISPLAY", &display)
+            .args(["--randomization", "off", "--view"])
+            .args(["--seconds", seconds, "--hold", hold])
+            .env("DISPLAY", display)
             .env_remove("WAYLAND_DISPLAY")
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
             .unwrap(),
-    );
+    )
+}
+
+#[test]
+fn the_viewer_shows_the_robot_under_xvfb() {
+    let (_xvfb, display) = start_xvfb(0);
+    let mut play = play_in_viewer(&display, "0.5", "20");
     // Wait for the trial to end: the viewer then holds its final state on screen.
     let stderr = BufReader::new(play.0.stderr.take().unwrap());
     let mut said = String::new();
@@ -226,28 +224,8 @@ fn press_and_wait(display: &str, key: &str, done: impl Fn() -> bool) -> bool {
 
 #[test]
 fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let (_xvfb, display) = start_xvfb(1);
-    let mut play = Killed(
-        Command::new(env!("CARGO_BIN_EXE_ahc"))
-            .args(["play", "--policy"])
-            .arg(root.join("policies/walk-teacher"))
-            .args([
-                "--randomization",
-                "off",
-                "--view",
-                "--seconds",
-                "60",
-                "--hold",
-                "0",
-            ])
-            .env("DISPLAY", &display)
-            .env_remove("WAYLAND_DISPLAY")
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap(),
-    );
+    let mut play = play_in_viewer(&display, "60", "0");
     let stderr = BufReader::new(play.0.stderr.take().unwrap());
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {

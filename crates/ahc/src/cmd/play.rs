@@ -238,15 +238,7 @@ impl Viewing {
             }
             self.tick = now;
             if now >= self.next_frame {
-                let status = status_lines(run, task, None).join("\n");
-                let (qpos, qvel, time) = {
-                    let d = run.env().slots()[0].sim.data();
-                    (d.qpos().to_vec(), d.qvel().to_vec(), d.time())
-                };
-                let wrench = self
-                    .viewer
-                    .show(&qpos, &qvel, time, &status)
-                    .map_err(|e| anyhow!("{e}"))?;
+                let wrench = self.show(run, task, None)?;
                 if !self.viewer.running() {
                     return Ok(false);
                 }
@@ -277,17 +269,26 @@ impl Viewing {
         outcome: &str,
         hold: Option<f64>,
     ) -> Result<()> {
-        let status = status_lines(run, task, Some(outcome)).join("\n");
-        let d = run.env().slots()[0].sim.data();
-        let (qpos, qvel, time) = (d.qpos().to_vec(), d.qvel().to_vec(), d.time());
         let end = hold.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0)));
         while self.viewer.running() && end.is_none_or(|e| Instant::now() < e) {
-            self.viewer
-                .show(&qpos, &qvel, time, &status)
-                .map_err(|e| anyhow!("{e}"))?;
+            self.show(run, task, Some(outcome))?;
             std::thread::sleep(Duration::from_millis(15));
         }
         Ok(())
+    }
+
+    /// Draws env 0 of `run` with its [`status_lines`]; returns the mouse perturbation.
+    fn show(
+        &mut self,
+        run: &PatchRun,
+        task: EvalTask,
+        outcome: Option<&str>,
+    ) -> Result<Vec<[f64; 6]>> {
+        let status = status_lines(run, task, outcome).join("\n");
+        let d = run.env().slots()[0].sim.data();
+        self.viewer
+            .show(d.qpos(), d.qvel(), d.time(), &status)
+            .map_err(|e| anyhow!("{e}"))
     }
 }
 
