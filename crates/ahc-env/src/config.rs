@@ -145,6 +145,14 @@ pub struct RecoverConfig {
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
     pub max_base_speed: f64,
+    /// Termination: after the head has reached `terms.head_height_min` (1 m) in an episode,
+    /// the base falling below `fall_base_height` ends it as a failure: the evaluation's rule
+    /// (a fall after standing fails the trial) brought into training. Neither HoST nor the
+    /// paper has it (off by default); the cpu recover preset turns it on, because a policy
+    /// trained without it learns to throw itself up, fall and try again.
+    pub terminate_fall_after_standing: bool,
+    /// Base height [m] below which a robot that stood has fallen again (HoST's evaluation: 0.5).
+    pub fall_base_height: f64,
     pub force_curriculum: ForceCurriculum,
 }
 
@@ -168,6 +176,8 @@ impl Default for RecoverConfig {
             prone_share: 0.5,
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
+            terminate_fall_after_standing: false,
+            fall_base_height: 0.5,
             force_curriculum: ForceCurriculum::default(),
         }
     }
@@ -359,6 +369,13 @@ impl EnvConfig {
                 "recover.prone_share",
                 r.prone_share,
                 "must be in [0, 1]",
+            ));
+        }
+        if !(r.fall_base_height > 0.0 && r.fall_base_height < r.terms.head_height_min) {
+            return Err(EnvError::config(
+                "recover.fall_base_height",
+                r.fall_base_height,
+                "must be in (0, recover.terms.head_height_min) m",
             ));
         }
         for (k, w) in &r.group_weights {

@@ -45,17 +45,21 @@ pub enum Failure {
     JointSpeed,
     /// Recover: the base moves faster than `recover.max_base_speed`.
     BaseSpeed,
+    /// Recover: the base fell below `recover.fall_base_height` after the head had reached
+    /// `recover.terms.head_height_min` (with `recover.terminate_fall_after_standing`).
+    FellAfterStanding,
 }
 
 impl Failure {
     /// Every reason, in log order.
-    pub const ALL: [Failure; 6] = [
+    pub const ALL: [Failure; 7] = [
         Failure::BaseHeight,
         Failure::Tilt,
         Failure::GroundContact,
         Failure::SelfContact,
         Failure::JointSpeed,
         Failure::BaseSpeed,
+        Failure::FellAfterStanding,
     ];
 
     /// The name in logs (`episode/end_<name>`).
@@ -67,6 +71,7 @@ impl Failure {
             Failure::SelfContact => "self_contact",
             Failure::JointSpeed => "joint_speed",
             Failure::BaseSpeed => "base_speed",
+            Failure::FellAfterStanding => "fell_after_standing",
         }
     }
 }
@@ -161,6 +166,9 @@ pub struct SlotSnapshot {
     step_budget: usize,
     shortened: bool,
     halted: bool,
+    /// Absent in run states written before `recover.terminate_fall_after_standing`.
+    #[serde(default)]
+    stood: bool,
 }
 
 pub struct Slot {
@@ -205,6 +213,8 @@ pub struct Slot {
     shortened: bool,
     /// Eval scene: the episode is over and the env is no longer stepped.
     pub halted: bool,
+    /// Recover: the head has reached `recover.terms.head_height_min` this episode.
+    stood: bool,
 }
 
 impl Slot {
@@ -248,6 +258,7 @@ impl Slot {
             perturbation: Vec::new(),
             step_budget: 0,
             shortened: false,
+            stood: false,
             halted: false,
         };
         slot.reset(sh, sh.cfg.randomization.curriculum.start_level());
@@ -345,6 +356,7 @@ impl Slot {
             (TaskKind::Recover, _) => [0.0; 3],
         };
         self.halted = false;
+        self.stood = false;
         self.finished = None;
         self.command_timer = 0.0;
         self.push_timer = 0.0;
@@ -409,6 +421,7 @@ impl Slot {
             step_budget: self.step_budget,
             shortened: self.shortened,
             halted: self.halted,
+            stood: self.stood,
         }
     }
 
@@ -471,6 +484,7 @@ impl Slot {
         self.step_budget = s.step_budget;
         self.shortened = s.shortened;
         self.halted = s.halted;
+        self.stood = s.stood;
         Ok(())
     }
 
@@ -532,6 +546,9 @@ impl Slot {
             *sum += v;
         }
 
+        if cfg.task == TaskKind::Recover && ctx.head_height >= cfg.recover.terms.head_height_min {
+            self.stood = true;
+        }
         let failure = if diverged {
             None
         } else {
@@ -615,6 +632,11 @@ impl Slot {
                     Some(Failure::JointSpeed)
                 } else if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > r.max_base_speed {
                     Some(Failure::BaseSpeed)
+                } else if r.terminate_fall_after_standing
+                    && self.stood
+                    && ctx.base_height < r.fall_base_height
+                {
+                    Some(Failure::FellAfterStanding)
                 } else {
                     None
                 }

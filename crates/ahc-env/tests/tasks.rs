@@ -4,6 +4,7 @@
 
 use ahc_env::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
 use ahc_env::{EnvConfig, TaskKind, VecEnv};
+use ahc_sim::ResetState;
 use ahc_sim::rng::stream;
 use rand::Rng;
 
@@ -381,4 +382,42 @@ fn a_perturbation_pushes_its_body_on_top_of_the_lift() {
         vx(&pushed),
         vx(&plain)
     );
+}
+
+#[test]
+fn a_fall_after_standing_ends_the_episode_only_when_asked() {
+    // `recover.terminate_fall_after_standing`: a robot whose head has been up at 1 m and whose
+    // base then drops below 0.5 m has failed (the evaluation's rule); lying from the start has
+    // not (its head never reached 1 m), and without the flag neither ends the episode.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.unactuated = 0.0;
+    let run = |terminate: bool, stand_first: bool| -> (bool, usize) {
+        let mut cfg = cfg.clone();
+        cfg.recover.terminate_fall_after_standing = terminate;
+        let mut env = VecEnv::new(cfg, 1, 1, 0).unwrap();
+        let q = env.slots()[0].sim.reset_state().q;
+        if stand_first {
+            env.place(0, &ResetState::standing([0.0, 0.0, 0.0], 0.76, q))
+                .unwrap();
+        }
+        env.step(&[0.0; 20]).unwrap();
+        assert!(!env.terminated[0]);
+        assert_eq!(env.head_heights()[0] >= 1.0, stand_first, "head up or not");
+        // Down: the base at 0.3 m, lying on its back.
+        let mut lying = ResetState::standing([0.0, 0.0, 0.0], 0.3, q);
+        lying.base_quat = [0.7071068, 0.0, -0.7071068, 0.0];
+        env.place(0, &lying).unwrap();
+        env.step(&[0.0; 20]).unwrap();
+        let st = env.drain_episodes();
+        let fell = st.failures_by_reason.get("fell_after_standing").copied();
+        (env.terminated[0], fell.unwrap_or(0))
+    };
+    assert_eq!(run(true, true), (true, 1), "stood, then fell: failure");
+    assert_eq!(run(true, false), (false, 0), "never stood: goes on");
+    assert_eq!(run(false, true), (false, 0), "off: goes on");
+    let mut bad = EnvConfig::recover();
+    bad.recover.fall_base_height = 1.5;
+    let e = VecEnv::new(bad, 1, 1, 0).err().unwrap().to_string();
+    assert!(e.contains("recover.fall_base_height"), "{e}");
 }

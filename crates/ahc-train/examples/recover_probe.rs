@@ -1,0 +1,84 @@
+//! How a recovery teacher does alone: its own env config with no lift force, no randomization
+//! and full 10 s episodes from the fallen start, the actions drawn around the mean with the
+//! policy's standard deviation times each factor given (0 = the deterministic policy). Prints
+//! per factor: the share of episodes whose head stood above 1 m at the end, the share whose
+//! head ever reached 1 m, the share that fell (base below 0.5 m) after reaching it, and the
+//! mean final head height.
+//!
+//! ```sh
+//! cargo run --release -p ahc-train --example recover_probe -- RUN [ENVS=64] [FACTORS=0,0.5,1]
+//! ```
+
+use std::path::PathBuf;
+
+use ahc_env::VecEnv;
+use ahc_rl::teacher_env::write_actor_rows;
+use ahc_train::teacher_policy::TeacherPolicy;
+use rand::{Rng, SeedableRng};
+
+fn main() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let run = PathBuf::from(
+        args.first()
+            .ok_or("usage: recover_probe RUN [ENVS] [FACTORS]")?,
+    );
+    let envs: usize = args
+        .get(1)
+        .map_or(Ok(64), |s| s.parse())
+        .map_err(|e| format!("ENVS: {e}"))?;
+    let factors: Vec<f32> = args
+        .get(2)
+        .map_or("0,0.5,1", String::as_str)
+        .split(',')
+        .map(|s| s.parse().map_err(|e| format!("FACTORS ({s}): {e}")))
+        .collect::<Result<_, String>>()?;
+    let policy = TeacherPolicy::load(&run)?;
+    let mut cfg = policy.cfg.env.clone();
+    cfg.random_initial_episode_length = false;
+    cfg.randomization.set_all(false);
+    cfg.recover.force_curriculum.enabled = false;
+    let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
+    let std: Vec<f32> = policy.log_std().iter().map(|v| v.exp()).collect();
+    println!(
+        "{} (iteration {}): {envs} envs x {} s, no lift, no randomization",
+        run.display(),
+        policy.iteration,
+        cfg.recover.episode_length
+    );
+    println!(
+        "{:>7} {:>10} {:>10} {:>11} {:>11}",
+        "factor", "stood_end", "reached_1m", "fell_after", "final_head"
+    );
+    for &f in &factors {
+        let mut env = VecEnv::new(cfg.clone(), envs, 0, 7).map_err(|e| e.to_string())?;
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+        let mut rows = Vec::new();
+        let (mut reached, mut fell) = (vec![false; envs], vec![false; envs]);
+        for _ in 0..steps - 1 {
+            write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
+            let mut a = policy.mean(&rows);
+            for (k, v) in a.iter_mut().enumerate() {
+                // Box-Muller: one standard normal per action.
+                let (u1, u2): (f32, f32) = (rng.random::<f32>().max(1e-12), rng.random());
+                let z = (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos();
+                *v += f * std[k % std.len()] * z;
+            }
+            env.step(&a).map_err(|e| e.to_string())?;
+            let (base, head) = (env.base_heights(), env.head_heights());
+            for i in 0..envs {
+                reached[i] |= head[i] >= 1.0;
+                fell[i] |= reached[i] && base[i] < 0.5;
+            }
+        }
+        let head = env.head_heights();
+        let share = |c: usize| c as f64 / envs as f64;
+        println!(
+            "{f:>7.2} {:>10.3} {:>10.3} {:>11.3} {:>11.3}",
+            share(head.iter().filter(|h| **h >= 1.0).count()),
+            share(reached.iter().filter(|r| **r).count()),
+            share(fell.iter().filter(|r| **r).count()),
+            head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64
+        );
+    }
+    Ok(())
+}
