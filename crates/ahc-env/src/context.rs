@@ -66,6 +66,10 @@ pub struct StepContext<'a> {
     pub feet_height: [f64; 2],
     /// Number of penalized bodies (task config, e.g. thighs, shins, pelvis) touching anything.
     pub collisions: u32,
+    /// Recover: the base fell below `recover.fall_base_height` this step after the head had
+    /// reached `recover.terms.head_height_min` (the recovery evaluation's failure); false for
+    /// walk.
+    pub fell_after_standing: bool,
     /// Policy step [s].
     pub dt: f64,
 }

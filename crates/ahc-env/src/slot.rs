@@ -213,7 +213,8 @@ pub struct Slot {
     shortened: bool,
     /// Eval scene: the episode is over and the env is no longer stepped.
     pub halted: bool,
-    /// Recover: the head has reached `recover.terms.head_height_min` this episode.
+    /// Recover: the head has reached `recover.terms.head_height_min` this episode and the base
+    /// has not fallen below `recover.fall_base_height` since.
     stood: bool,
 }
 
@@ -515,6 +516,17 @@ impl Slot {
             .iter()
             .filter(|&&b| s.body_contacts[b] > 0)
             .count() as u32;
+        let (base_height, head_height) = (s.base_pos[2] - base_ground, s.head_height - base_ground);
+        // The recovery evaluation's rule: up once the head reaches 1 m, fallen again when the
+        // base then drops below `fall_base_height` (which re-arms the rule).
+        let mut fell_after_standing = false;
+        if cfg.task == TaskKind::Recover {
+            self.stood |= head_height >= cfg.recover.terms.head_height_min;
+            if self.stood && base_height < cfg.recover.fall_base_height {
+                fell_after_standing = true;
+                self.stood = false;
+            }
+        }
         let ctx = StepContext {
             s,
             robot: &sh.robot,
@@ -523,10 +535,11 @@ impl Slot {
             last_last_action: &self.last_last_action,
             command: self.command,
             feet: &self.feet,
-            base_height: s.base_pos[2] - base_ground,
-            head_height: s.head_height - base_ground,
+            base_height,
+            head_height,
             feet_height,
             collisions,
+            fell_after_standing,
             dt,
         };
         if diverged {
@@ -546,9 +559,6 @@ impl Slot {
             *sum += v;
         }
 
-        if cfg.task == TaskKind::Recover && ctx.head_height >= cfg.recover.terms.head_height_min {
-            self.stood = true;
-        }
         let failure = if diverged {
             None
         } else {
@@ -632,10 +642,7 @@ impl Slot {
                     Some(Failure::JointSpeed)
                 } else if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > r.max_base_speed {
                     Some(Failure::BaseSpeed)
-                } else if r.terminate_fall_after_standing
-                    && self.stood
-                    && ctx.base_height < r.fall_base_height
-                {
+                } else if r.terminate_fall_after_standing && ctx.fell_after_standing {
                     Some(Failure::FellAfterStanding)
                 } else {
                     None

@@ -414,6 +414,36 @@ fn a_fall_after_standing_ends_the_episode_only_when_asked() {
         (env.terminated[0], fell.unwrap_or(0))
     };
     assert_eq!(run(true, true), (true, 1), "stood, then fell: failure");
+    // Without the termination, the project term `post_fall_after_standing` pays its scale on
+    // the step of each fall from standing, and the rule re-arms when the head is up again.
+    let mut cfg = cfg.clone();
+    cfg.recover
+        .scales
+        .insert("post_fall_after_standing".into(), -250.0);
+    let mut env = VecEnv::new(cfg, 1, 1, 0).unwrap();
+    let k = env
+        .terms()
+        .iter()
+        .position(|(name, ..)| *name == "post_fall_after_standing")
+        .unwrap();
+    let q = env.slots()[0].sim.reset_state().q;
+    let mut lying = ResetState::standing([0.0, 0.0, 0.0], 0.3, q);
+    lying.base_quat = [0.7071068, 0.0, -0.7071068, 0.0];
+    let mut paid = Vec::new();
+    for _ in 0..2 {
+        env.place(0, &ResetState::standing([0.0, 0.0, 0.0], 0.76, q))
+            .unwrap();
+        env.step(&[0.0; 20]).unwrap();
+        paid.push(env.slots()[0].term_values[k]);
+        env.place(0, &lying).unwrap();
+        env.step(&[0.0; 20]).unwrap();
+        paid.push(env.slots()[0].term_values[k]);
+        env.step(&[0.0; 20]).unwrap();
+        paid.push(env.slots()[0].term_values[k]);
+    }
+    // -250 x the policy step (0.02 s) on each fall, nothing while up or still lying.
+    assert_eq!(paid, [0.0, -5.0, 0.0, 0.0, -5.0, 0.0]);
+    assert!(!env.terminated[0]);
     assert_eq!(run(true, false), (false, 0), "never stood: goes on");
     assert_eq!(run(false, true), (false, 0), "off: goes on");
     let mut bad = EnvConfig::recover();

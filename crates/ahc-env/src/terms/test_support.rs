@@ -43,6 +43,7 @@ pub struct Fixture {
     pub head_height: f64,
     pub feet_height: [f64; 2],
     pub collisions: u32,
+    pub fell_after_standing: bool,
     pub dt: f64,
 }
 
@@ -92,6 +93,7 @@ impl Fixture {
             head_height: 1.2,
             feet_height: [0.0, 0.0],
             collisions: 0,
+            fell_after_standing: false,
             dt: 0.02,
         }
     }
@@ -109,6 +111,7 @@ impl Fixture {
             head_height: self.head_height,
             feet_height: self.feet_height,
             collisions: self.collisions,
+            fell_after_standing: self.fell_after_standing,
             dt: self.dt,
         }
     }

@@ -33,6 +33,13 @@
 //! | `post_joint_deviation` | `exp(-0.1 sum (theta - theta_default)^2) I(h_base > h_stage3)` | 10.0 | post_task |
 //! | `post_feet_distance` | `(1 - f_tol(y_l - y_r, [0.3, 0.4], 0.1, 0.05)) I(h_base > h_stage3)` | -5.0 | post_task |
 //!
+//!
+//! After the table, terms of this project (scale 0 unless a preset sets one):
+//!
+//! | name | formula | scale | group |
+//! |---|---|---|---|
+//! | `post_fall_after_standing` | `I(h_base < 0.5 after h_head reached 1 m)`, once per fall | 0 | post_task |
+//!
 //! The task group multiplies its terms (HoST; see `crate::term::Combine`), so both task scales
 //! are 1.
 //!
@@ -355,6 +362,9 @@ pub fn terms(p: &RecoverTermParams) -> Vec<TermEntry> {
             -5.0,
             PostTask,
         ),
+        // Project terms after the table (scale 0: off unless a preset or `recover.scales`
+        // sets them).
+        TermEntry::new(PostFallAfterStanding, 0.0, PostTask),
     ]
 }
 
@@ -424,10 +434,20 @@ mod tests {
         ("Target feet distance", "post_feet_distance", -5.0, PostTask),
     ];
 
+    /// Terms this project adds after the table, in order.
+    const PROJECT_TERMS: [&str; 1] = ["post_fall_after_standing"];
+
     #[test]
     fn terms_match_the_paper_table_in_order() {
         let list = terms(&RecoverTermParams::default());
-        assert_eq!(list.len(), TABLE.len());
+        assert_eq!(list.len(), TABLE.len() + PROJECT_TERMS.len());
+        for (e, name) in list[TABLE.len()..].iter().zip(PROJECT_TERMS) {
+            assert_eq!(
+                (e.term.name(), e.scale),
+                (name, 0.0),
+                "project terms are off"
+            );
+        }
         for (e, (row, name, scale, group)) in list.iter().zip(TABLE) {
             assert_eq!(e.term.name(), name, "row {row}");
             assert_eq!(e.scale, scale, "row {row} ({name})");
@@ -437,7 +457,8 @@ mod tests {
         assert_eq!(names.len(), list.len(), "duplicate term names");
         // Group sizes as printed: task 2, style 7, regularization 9, post-task 6.
         for (g, n) in [(Task, 2), (Style, 7), (Regularization, 9), (PostTask, 6)] {
-            assert_eq!(list.iter().filter(|e| e.group == g).count(), n, "{g:?}");
+            let table = list[..TABLE.len()].iter().filter(|e| e.group == g).count();
+            assert_eq!(table, n, "{g:?}");
         }
     }
 

@@ -126,6 +126,21 @@ impl Term for PostFeetDistance {
     }
 }
 
+/// `I(fell after standing)`: the step on which the base drops below `recover.fall_base_height`
+/// after the head had reached 1 m (`StepContext::fell_after_standing`, the evaluation's
+/// failure). Not in the paper's table: a project term, scale 0 unless a preset sets it.
+#[derive(Clone, Copy, Debug)]
+pub struct PostFallAfterStanding;
+
+impl Term for PostFallAfterStanding {
+    fn name(&self) -> &'static str {
+        "post_fall_after_standing"
+    }
+    fn value(&self, ctx: &StepContext<'_>) -> f64 {
+        f64::from(u8::from(ctx.fell_after_standing))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,5 +244,13 @@ mod tests {
         // Same feet unyawed: world y difference 0, 0.3 below the band, d = 3: 1 - 0.05^9 ~ 1.
         f.s.base_quat = [1.0, 0.0, 0.0, 0.0];
         assert!((t.value(&f.ctx()) - 1.0).abs() < 1e-10);
+    }
+
+    #[test]
+    fn a_fall_after_standing_is_one_event() {
+        let mut f = Fixture::standing();
+        assert_eq!(PostFallAfterStanding.value(&f.ctx()), 0.0);
+        f.fell_after_standing = true;
+        assert_eq!(PostFallAfterStanding.value(&f.ctx()), 1.0);
     }
 }
