@@ -148,8 +148,9 @@ pub struct RecoverConfig {
     /// Termination: after the head has reached `terms.head_height_min` (1 m) in an episode,
     /// the base falling below `fall_base_height` ends it as a failure: the evaluation's rule
     /// (a fall after standing fails the trial) brought into training. Neither HoST nor the
-    /// paper has it (off by default); the cpu recover preset turns it on, because a policy
-    /// trained without it learns to throw itself up, fall and try again.
+    /// paper has it (off by default). Measured (docs/results, session 8): resuming the
+    /// recovery teacher of 9.6e6 env steps with it, the robots learned to stay down (time-outs
+    /// 0 -> 64 % in 150 iterations, none of them standing): lying is safer than trying.
     pub terminate_fall_after_standing: bool,
     /// Base height [m] below which a robot that stood has fallen again (HoST's evaluation: 0.5).
     pub fall_base_height: f64,

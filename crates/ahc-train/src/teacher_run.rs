@@ -132,11 +132,6 @@ impl TrainConfig {
                     // `q + 0.25 a` (`ActionMode::Current`) -> 0.12 m. Distillation converts
                     // its labels to the student's 0.25 (`TeacherPolicy::mean_for_env`).
                     env.sim.action_scale = 1.0;
-                    // The evaluation's rule in training: a fall after standing ends the
-                    // episode. Without it the teacher of 9.6e6 env steps threw itself up, fell
-                    // and got up again: its mean policy stood at the end of 44 % of 10 s
-                    // episodes, and every one of them had fallen on the way (0 % success).
-                    env.recover.terminate_fall_after_standing = true;
                     2500 // 3.1e7 env steps
                 };
                 // Both tasks: the randomization table reached through its curriculum (the full table from iteration 0 is what the walker never
