@@ -103,9 +103,12 @@ pub struct ForceCurriculum {
     pub enabled: bool,
     /// Initial force as a share of the robot's weight.
     pub initial_share: f64,
-    /// Decrease per qualifying reset of an env [N].
+    /// Change per qualifying reset of an env [N].
     pub step: f64,
-    /// Mean head height of resetting envs [m] that triggers a decrease.
+    /// When an env's force changes.
+    pub rule: ForceRule,
+    /// [`ForceRule::HeadHeight`]: mean head height of resetting envs [m] that triggers a
+    /// decrease.
     pub head_height: f64,
     /// Apply while -gravity_z (base uprightness) exceeds this.
     pub min_uprightness: f64,
@@ -117,10 +120,26 @@ impl Default for ForceCurriculum {
             enabled: false,
             initial_share: 0.6,
             step: 20.0,
+            rule: ForceRule::HeadHeight,
             head_height: 0.9,
             min_uprightness: 0.5,
         }
     }
+}
+
+/// When the force curriculum changes an env's force (on that env's reset).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceRule {
+    /// HoST's: when the mean final head height of the envs resetting in one step passes
+    /// `head_height`, each of them loses `step`. A policy that bounces (stands, falls, stands
+    /// again) ends half of its episodes with the head up and loses its help as well.
+    #[default]
+    HeadHeight,
+    /// The evaluation's rule per env: an episode that recovered (up at the time-out, no fall
+    /// from standing) lowers the env's force by `step`; one that fell from standing raises it
+    /// by `step`, up to the initial force; one that never stood leaves it.
+    Recovered,
 }
 
 /// Settings of the recovery task (HoST's set-up).

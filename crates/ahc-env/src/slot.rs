@@ -98,6 +98,8 @@ pub struct FinishedEpisode {
     pub shortened: bool,
     /// The force curriculum's upward force during the episode [N] (0 without the curriculum).
     pub lift_force: f64,
+    /// Recover: falls from standing in the episode (`StepContext::fell_after_standing`).
+    pub falls_after_standing: usize,
 }
 
 impl FinishedEpisode {
@@ -110,6 +112,12 @@ impl FinishedEpisode {
         !self.shortened
             && self.end == EpisodeEnd::TimeOut
             && (task == TaskKind::Walk || self.final_head_height > Self::STOOD_HEAD_HEIGHT)
+    }
+
+    /// Recover: the evaluation's success: up at the time-out (as [`Self::succeeded`]) and no
+    /// fall from standing on the way.
+    pub fn recovered(&self) -> bool {
+        self.succeeded(TaskKind::Recover) && self.falls_after_standing == 0
     }
 }
 
@@ -169,6 +177,8 @@ pub struct SlotSnapshot {
     /// Absent in run states written before `recover.terminate_fall_after_standing`.
     #[serde(default)]
     stood: bool,
+    #[serde(default)]
+    falls_after_standing: usize,
 }
 
 pub struct Slot {
@@ -216,6 +226,8 @@ pub struct Slot {
     /// Recover: the head has reached `recover.terms.head_height_min` this episode and the base
     /// has not fallen below `recover.fall_base_height` since.
     stood: bool,
+    /// Falls from standing this episode.
+    falls_after_standing: usize,
 }
 
 impl Slot {
@@ -260,6 +272,7 @@ impl Slot {
             step_budget: 0,
             shortened: false,
             stood: false,
+            falls_after_standing: 0,
             halted: false,
         };
         slot.reset(sh, sh.cfg.randomization.curriculum.start_level());
@@ -358,6 +371,7 @@ impl Slot {
         };
         self.halted = false;
         self.stood = false;
+        self.falls_after_standing = 0;
         self.finished = None;
         self.command_timer = 0.0;
         self.push_timer = 0.0;
@@ -423,6 +437,7 @@ impl Slot {
             shortened: self.shortened,
             halted: self.halted,
             stood: self.stood,
+            falls_after_standing: self.falls_after_standing,
         }
     }
 
@@ -486,6 +501,7 @@ impl Slot {
         self.shortened = s.shortened;
         self.halted = s.halted;
         self.stood = s.stood;
+        self.falls_after_standing = s.falls_after_standing;
         Ok(())
     }
 
@@ -525,6 +541,7 @@ impl Slot {
             if self.stood && base_height < cfg.recover.fall_base_height {
                 fell_after_standing = true;
                 self.stood = false;
+                self.falls_after_standing += 1;
             }
         }
         let ctx = StepContext {
@@ -593,6 +610,7 @@ impl Slot {
                 divergence: self.sim.last_divergence.as_ref().map(|r| r.to_string()),
                 shortened: self.shortened,
                 lift_force: self.lift_force,
+                falls_after_standing: self.falls_after_standing,
             });
             // The VecEnv may move the origin (curriculum) before calling `reset`.
             return;

@@ -29,7 +29,7 @@ use ahc_terrain::{
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{EnvConfig, SceneKind, TaskKind};
+use crate::config::{EnvConfig, ForceRule, SceneKind, TaskKind};
 use crate::context::RobotInfo;
 use crate::error::EnvError;
 use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
@@ -62,6 +62,11 @@ pub struct EpisodeStats {
     /// Share of `unassisted` episodes that stood (as `stood_share`): what the recovery teacher
     /// does on its own; None when there were none.
     pub unassisted_stood_share: Option<f64>,
+    /// Recover: share of episodes that succeeded by the evaluation's rule
+    /// ([`FinishedEpisode::recovered`]: up at the time-out, no fall from standing on the way).
+    pub recovered_share: f64,
+    /// Recover: mean falls from standing per episode.
+    pub mean_falls_after_standing: f64,
     /// First episodes cut short by `random_initial_episode_length`, left out of every
     /// statistic above (`count` included).
     pub shortened: usize,
@@ -112,6 +117,9 @@ pub struct VecEnv {
     /// Successes and episodes of the randomization curriculum's current window.
     window: (usize, usize),
     steps: u64,
+    /// The force curriculum's starting force [N] (0 without it): the cap of
+    /// [`ForceRule::Recovered`].
+    initial_lift_force: f64,
 }
 
 impl VecEnv {
@@ -251,6 +259,7 @@ impl VecEnv {
             randomization_level,
             window: (0, 0),
             steps: 0,
+            initial_lift_force: lift_force,
         };
         env.gather();
         Ok(env)
@@ -493,24 +502,46 @@ impl VecEnv {
                 self.slots[i].origin = t.env_origin(cur.level(i), cur.column(i)).map(f64::from);
             }
         }
-        // HoST's rule: when the mean final head height of the envs resetting this step passes
-        // the threshold, those envs (and only those) lose `step` newtons of their own force.
         let fc = &cfg.recover.force_curriculum;
-        let mean_head = done
-            .iter()
-            .map(|&i| {
-                self.slots[i]
-                    .finished
-                    .as_ref()
-                    .expect("done")
-                    .final_head_height
-            })
-            .sum::<f64>()
-            / done.len() as f64;
-        if mean_head > fc.head_height {
-            for &i in &done {
-                let f = &mut self.slots[i].lift_force;
-                *f = (*f - fc.step).max(0.0);
+        match fc.rule {
+            // HoST's rule: when the mean final head height of the envs resetting this step
+            // passes the threshold, those envs (and only those) lose `step` newtons of their
+            // own force.
+            ForceRule::HeadHeight => {
+                let mean_head = done
+                    .iter()
+                    .map(|&i| {
+                        self.slots[i]
+                            .finished
+                            .as_ref()
+                            .expect("done")
+                            .final_head_height
+                    })
+                    .sum::<f64>()
+                    / done.len() as f64;
+                if mean_head > fc.head_height {
+                    for &i in &done {
+                        let f = &mut self.slots[i].lift_force;
+                        *f = (*f - fc.step).max(0.0);
+                    }
+                }
+            }
+            // Each env on its own episode, by the evaluation's rule: a recovery lowers its
+            // force by `step`, a fall from standing raises it again (up to the initial force).
+            ForceRule::Recovered => {
+                let max = self.initial_lift_force;
+                for &i in &done {
+                    let ep = self.slots[i].finished.as_ref().expect("done");
+                    let df = if ep.recovered() {
+                        -fc.step
+                    } else if ep.falls_after_standing > 0 {
+                        fc.step
+                    } else {
+                        0.0
+                    };
+                    let f = &mut self.slots[i].lift_force;
+                    *f = (*f + df).clamp(0.0, max);
+                }
             }
         }
         self.update_randomization_level(&done);
@@ -717,6 +748,12 @@ impl VecEnv {
             .iter()
             .filter(|e| e.succeeded(TaskKind::Recover))
             .count() as f64
+            / n;
+        st.recovered_share = eps.iter().filter(|e| e.recovered()).count() as f64 / n;
+        st.mean_falls_after_standing = eps
+            .iter()
+            .map(|e| e.falls_after_standing as f64)
+            .sum::<f64>()
             / n;
         let unassisted: Vec<_> = eps.iter().filter(|e| e.lift_force == 0.0).collect();
         st.unassisted = unassisted.len();

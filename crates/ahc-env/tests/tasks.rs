@@ -451,3 +451,61 @@ fn a_fall_after_standing_ends_the_episode_only_when_asked() {
     let e = VecEnv::new(bad, 1, 1, 0).err().unwrap().to_string();
     assert!(e.contains("recover.fall_base_height"), "{e}");
 }
+
+#[test]
+fn the_recovered_force_rule_follows_each_envs_own_episodes() {
+    // `ForceRule::Recovered`: an env whose episode fell from standing gets `step` more force
+    // (up to the initial force), one that recovered gets `step` less, one that never stood
+    // keeps its force; and the episode statistics count the falls and the recoveries.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.unactuated = 0.0;
+    cfg.recover.episode_length = 0.1;
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.rule = ahc_env::config::ForceRule::Recovered;
+    let mut env = VecEnv::new(cfg, 3, 1, 0).unwrap();
+    let f0 = env.lift_force();
+    let mut state = env.curriculum_state();
+    state.lift_forces = vec![f0 - 40.0, f0 - 40.0, f0 - 40.0];
+    env.restore_curriculum(state).unwrap();
+    let q = env.slots()[0].sim.reset_state().q;
+    let standing = ResetState::standing([0.0, 0.0, 0.0], 0.76, q);
+    let mut lying = ResetState::standing([0.0, 0.0, 0.0], 0.3, q);
+    lying.base_quat = [0.7071068, 0.0, -0.7071068, 0.0];
+    // 0.1 s = 5 steps. Env 0: up, down, up again (one fall, head up at the end); env 1: held
+    // up throughout (recovered); env 2: left lying (never stood).
+    for k in 0..5 {
+        match k {
+            0 | 2 | 4 => env.place(0, &standing).unwrap(),
+            _ => env.place(0, &lying).unwrap(),
+        }
+        env.place(1, &standing).unwrap();
+        env.place(2, &lying).unwrap();
+        env.step(&[0.0; 60]).unwrap();
+    }
+    assert!(env.truncated.iter().all(|t| *t), "time-out after 5 steps");
+    let forces = env.curriculum_state().lift_forces;
+    assert!(
+        (forces[0] - (f0 - 20.0)).abs() < 1e-9,
+        "fell: +20 N, {forces:?}"
+    );
+    assert!(
+        (forces[1] - (f0 - 60.0)).abs() < 1e-9,
+        "recovered: -20 N, {forces:?}"
+    );
+    assert!(
+        (forces[2] - (f0 - 40.0)).abs() < 1e-9,
+        "never stood: kept, {forces:?}"
+    );
+    let st = env.drain_episodes();
+    assert_eq!(st.count, 3);
+    assert!((st.recovered_share - 1.0 / 3.0).abs() < 1e-12, "{st:?}");
+    assert!(
+        (st.mean_falls_after_standing - 2.0 / 3.0).abs() < 1e-12,
+        "{st:?}"
+    );
+    assert!(
+        (st.stood_share - 2.0 / 3.0).abs() < 1e-12,
+        "env 0 stood at the end too"
+    );
+}

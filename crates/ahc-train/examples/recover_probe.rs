@@ -2,8 +2,10 @@
 //! and full 10 s episodes from the fallen start, the actions drawn around the mean with the
 //! policy's standard deviation times each factor given (0 = the deterministic policy). Prints
 //! per factor: the share of episodes whose head stood above 1 m at the end, the share whose
-//! head ever reached 1 m, the share that fell (base below 0.5 m) after reaching it, and the
-//! mean final head height.
+//! head ever reached 1 m, the share that fell (base below 0.5 m) after reaching it, the mean
+//! number of such falls per episode (the rule re-arms when the head is up again), the share
+//! that succeeded by the evaluation's rule (up at the end, never fallen after reaching 1 m),
+//! and the mean final head height.
 //!
 //! ```sh
 //! cargo run --release -p ahc-train --example recover_probe -- RUN [ENVS=64] [FACTORS=0,0.5,1]
@@ -46,14 +48,15 @@ fn main() -> Result<(), String> {
         cfg.recover.episode_length
     );
     println!(
-        "{:>7} {:>10} {:>10} {:>11} {:>11}",
-        "factor", "stood_end", "reached_1m", "fell_after", "final_head"
+        "{:>7} {:>10} {:>10} {:>11} {:>6} {:>8} {:>11}",
+        "factor", "stood_end", "reached_1m", "fell_after", "falls", "success", "final_head"
     );
     for &f in &factors {
         let mut env = VecEnv::new(cfg.clone(), envs, 0, 7).map_err(|e| e.to_string())?;
         let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
         let mut rows = Vec::new();
         let (mut reached, mut fell) = (vec![false; envs], vec![false; envs]);
+        let (mut up, mut falls) = (vec![false; envs], vec![0usize; envs]);
         for _ in 0..steps - 1 {
             write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
             let mut a = policy.mean(&rows);
@@ -68,15 +71,23 @@ fn main() -> Result<(), String> {
             for i in 0..envs {
                 reached[i] |= head[i] >= 1.0;
                 fell[i] |= reached[i] && base[i] < 0.5;
+                up[i] |= head[i] >= 1.0;
+                if up[i] && base[i] < 0.5 {
+                    up[i] = false;
+                    falls[i] += 1;
+                }
             }
         }
         let head = env.head_heights();
         let share = |c: usize| c as f64 / envs as f64;
+        let success = (0..envs).filter(|&i| head[i] >= 1.0 && !fell[i]).count();
         println!(
-            "{f:>7.2} {:>10.3} {:>10.3} {:>11.3} {:>11.3}",
+            "{f:>7.2} {:>10.3} {:>10.3} {:>11.3} {:>6.2} {:>8.3} {:>11.3}",
             share(head.iter().filter(|h| **h >= 1.0).count()),
             share(reached.iter().filter(|r| **r).count()),
             share(fell.iter().filter(|r| **r).count()),
+            falls.iter().sum::<usize>() as f64 / envs as f64,
+            share(success),
             head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64
         );
     }

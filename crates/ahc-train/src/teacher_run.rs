@@ -423,6 +423,18 @@ pub fn train_until(
                 f64::NAN
             },
         );
+        // The evaluation's rule on the training episodes (stochastic policy, with whatever
+        // force each env has): up at the time-out and no fall from standing on the way; and
+        // the falls from standing per episode (a policy that bounces has several).
+        let recover_only = |v: f64| if recover { nan(v) } else { f64::NAN };
+        row.insert(
+            "episode/recovered_share".into(),
+            recover_only(ep.recovered_share),
+        );
+        row.insert(
+            "episode/falls_after_standing".into(),
+            recover_only(ep.mean_falls_after_standing),
+        );
         // How episodes ended, as shares of those that ended: time-outs (the walk target), and
         // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
         let share = |n: usize| nan(n as f64 / ep.count.max(1) as f64);
