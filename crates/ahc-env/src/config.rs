@@ -112,6 +112,43 @@ pub struct ForceCurriculum {
     pub head_height: f64,
     /// Apply while -gravity_z (base uprightness) exceeds this.
     pub min_uprightness: f64,
+    /// HoST's action bound `beta`: each change of an env's force by `-step` (`+step`) also
+    /// changes its action scale (`sim.action_scale`, the start) by `-action_scale_step`
+    /// (`+action_scale_step`), within [`action_scale_min`, `sim.action_scale`]. HoST: 0.02
+    /// from 1.0 down to 0.25, with `sim.action_mode = "offset"`. 0 leaves the scale fixed.
+    pub action_scale_step: f64,
+    /// Lowest action scale of the action bound [rad per unit action] (HoST 0.25).
+    pub action_scale_min: f64,
+}
+
+impl ForceCurriculum {
+    /// Checks the fields against the env's starting action scale `alpha`; the error names
+    /// the field and its value.
+    pub fn validate(&self, alpha: f64) -> Result<(), EnvError> {
+        let name = |n: &str| format!("recover.force_curriculum.{n}");
+        let nonneg = |v: f64| v.is_finite() && v >= 0.0;
+        #[rustfmt::skip]
+        let rules = [
+            ("initial_share", self.initial_share, nonneg(self.initial_share), ">= 0".to_string()),
+            ("step", self.step, nonneg(self.step), ">= 0 N".into()),
+            ("head_height", self.head_height, self.head_height.is_finite(), "finite".into()),
+            ("min_uprightness", self.min_uprightness, self.min_uprightness.is_finite(),
+                "finite".into()),
+            ("action_scale_step", self.action_scale_step, nonneg(self.action_scale_step),
+                ">= 0".into()),
+            // Only read with an action bound.
+            ("action_scale_min", self.action_scale_min,
+                self.action_scale_step == 0.0
+                    || (self.action_scale_min > 0.0 && self.action_scale_min <= alpha),
+                format!("in (0, sim.action_scale = {alpha}]")),
+        ];
+        for (field, v, holds, req) in rules {
+            if !holds {
+                return Err(EnvError::config(&name(field), v, &format!("must be {req}")));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for ForceCurriculum {
@@ -123,6 +160,8 @@ impl Default for ForceCurriculum {
             rule: ForceRule::HeadHeight,
             head_height: 0.9,
             min_uprightness: 0.5,
+            action_scale_step: 0.0,
+            action_scale_min: 0.25,
         }
     }
 }
@@ -343,6 +382,9 @@ impl EnvConfig {
             }
         }
         self.command.validate()?;
+        self.recover
+            .force_curriculum
+            .validate(self.sim.action_scale)?;
         let max_delay_ms =
             (ahc_sim::robot_sim::TARGET_HISTORY - 1) as f64 * self.sim.policy_dt() * 1e3;
         self.randomization.validate(max_delay_ms)?;

@@ -84,6 +84,15 @@ pub struct CurriculumState {
     /// written before forces were per env: `lift_force` then applies to every env.
     #[serde(default)]
     pub lift_forces: Vec<f64>,
+    /// The action scale [rad per unit action], mean over the envs: what a policy of this
+    /// checkpoint expects (`sim.action_scale` unless HoST's action bound moved it). None in
+    /// files written before the bound.
+    #[serde(default)]
+    pub action_scale: Option<f64>,
+    /// Each env's action scale (`[num_envs]`); empty in files written before the bound
+    /// (every env then keeps `sim.action_scale`).
+    #[serde(default)]
+    pub action_scales: Vec<f64>,
 }
 
 /// Everything of a [`VecEnv`] that changes while it runs, taken between steps with no
@@ -523,6 +532,7 @@ impl VecEnv {
                     for &i in &done {
                         let f = &mut self.slots[i].lift_force;
                         *f = (*f - fc.step).max(0.0);
+                        move_action_bound(cfg, &mut self.slots[i], -1.0);
                     }
                 }
             }
@@ -541,6 +551,7 @@ impl VecEnv {
                     };
                     let f = &mut self.slots[i].lift_force;
                     *f = (*f + df).clamp(0.0, max);
+                    move_action_bound(cfg, &mut self.slots[i], df.signum());
                 }
             }
         }
@@ -642,12 +653,21 @@ impl VecEnv {
         Ok(())
     }
 
+    /// Each env's action scale [rad per unit action] (`[num_envs]`): `sim.action_scale`
+    /// unless HoST's action bound moved it.
+    pub fn action_scales(&self) -> Vec<f64> {
+        self.slots.iter().map(|s| s.sim.action_scale()).collect()
+    }
+
     /// The curricula's state (for checkpoints).
     pub fn curriculum_state(&self) -> CurriculumState {
+        let action_scales = self.action_scales();
         CurriculumState {
             randomization_level: self.randomization_level,
             lift_force: self.lift_force(),
             lift_forces: self.slots.iter().map(|s| s.lift_force).collect(),
+            action_scale: Some(action_scales.iter().sum::<f64>() / action_scales.len() as f64),
+            action_scales,
         }
     }
 
@@ -677,6 +697,13 @@ impl VecEnv {
                 "curriculum state: a lift force of {f} N (forces must be >= 0)"
             )));
         }
+        if !state.action_scales.is_empty() && state.action_scales.len() != n {
+            return Err(EnvError::Argument(format!(
+                "curriculum state: action_scales has {} values for {n} envs (a checkpoint of a \
+                 run with another num_envs)",
+                state.action_scales.len()
+            )));
+        }
         if self.shared.cfg.randomization.curriculum.enabled {
             self.randomization_level = state.randomization_level;
         }
@@ -684,6 +711,13 @@ impl VecEnv {
         if cfg.task == TaskKind::Recover && cfg.recover.force_curriculum.enabled {
             for (s, f) in self.slots.iter_mut().zip(forces) {
                 s.lift_force = f;
+            }
+            if cfg.recover.force_curriculum.action_scale_step > 0.0 {
+                for (s, &a) in self.slots.iter_mut().zip(&state.action_scales) {
+                    s.sim.set_action_scale(a).map_err(|e| {
+                        EnvError::Argument(format!("curriculum state: action_scales: {e}"))
+                    })?;
+                }
             }
         }
         Ok(())
@@ -766,4 +800,19 @@ impl VecEnv {
         });
         st
     }
+}
+
+/// HoST's action bound: moves an env's action scale by `sign * action_scale_step` within
+/// [`action_scale_min`, `sim.action_scale`] (nothing without the force curriculum or with a
+/// step of 0).
+fn move_action_bound(cfg: &EnvConfig, slot: &mut Slot, sign: f64) {
+    let fc = &cfg.recover.force_curriculum;
+    if !fc.enabled || fc.action_scale_step == 0.0 || sign == 0.0 {
+        return;
+    }
+    let beta = (slot.sim.action_scale() + sign * fc.action_scale_step)
+        .clamp(fc.action_scale_min, cfg.sim.action_scale);
+    slot.sim
+        .set_action_scale(beta)
+        .expect("the bound's range is validated");
 }

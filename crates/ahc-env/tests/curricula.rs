@@ -134,6 +134,8 @@ fn the_level_rises_while_episodes_succeed_and_the_ranges_follow_it() {
                 randomization_level: 2.0,
                 lift_force: 0.0,
                 lift_forces: vec![],
+                action_scale: None,
+                action_scales: vec![],
             })
             .is_err()
     );
@@ -142,6 +144,8 @@ fn the_level_rises_while_episodes_succeed_and_the_ranges_follow_it() {
             randomization_level: 0.5,
             lift_force: 10.0,
             lift_forces: vec![10.0; n + 1],
+            action_scale: None,
+            action_scales: vec![],
         })
         .unwrap_err()
         .to_string();

@@ -463,10 +463,23 @@ fn the_recovered_force_rule_follows_each_envs_own_episodes() {
     cfg.recover.episode_length = 0.1;
     cfg.recover.force_curriculum.enabled = true;
     cfg.recover.force_curriculum.rule = ahc_env::config::ForceRule::Recovered;
+    // HoST's action bound moves with the force: 0.02 per change, within [0.25, 1].
+    cfg.sim.action_scale = 1.0;
+    cfg.recover.force_curriculum.action_scale_step = 0.02;
     let mut env = VecEnv::new(cfg, 3, 1, 0).unwrap();
     let f0 = env.lift_force();
+    assert_eq!(
+        env.action_scales(),
+        vec![1.0; 3],
+        "the bound starts at sim.action_scale"
+    );
     let mut state = env.curriculum_state();
     state.lift_forces = vec![f0 - 40.0, f0 - 40.0, f0 - 40.0];
+    state.action_scales = vec![0.99, 0.26, 0.9];
+    let mut short = state.clone();
+    short.action_scales.pop();
+    let err = env.restore_curriculum(short).unwrap_err().to_string();
+    assert!(err.contains("action_scales has 2 values"), "{err}");
     env.restore_curriculum(state).unwrap();
     let q = env.slots()[0].sim.reset_state().q;
     let standing = ResetState::standing([0.0, 0.0, 0.0], 0.76, q);
@@ -497,6 +510,14 @@ fn the_recovered_force_rule_follows_each_envs_own_episodes() {
         (forces[2] - (f0 - 40.0)).abs() < 1e-9,
         "never stood: kept, {forces:?}"
     );
+    let scales = env.action_scales();
+    let want = [1.0, 0.25, 0.9]; // fell: capped at the start; recovered: floored at the min
+    assert!(
+        scales.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+        "{scales:?}"
+    );
+    let mean = env.curriculum_state().action_scale.unwrap();
+    assert!((mean - 2.15 / 3.0).abs() < 1e-12, "{mean}");
     let st = env.drain_episodes();
     assert_eq!(st.count, 3);
     assert!((st.recovered_share - 1.0 / 3.0).abs() < 1e-12, "{st:?}");

@@ -113,6 +113,13 @@ pub enum ActionMode {
     /// (reference-facts ambiguity 4). The student keeps `Default`; distillation
     /// converts a `Current` teacher's labels through the joint targets.
     Current,
+    /// HoST's recovery convention as its code runs it: `q_target = q + alpha * a` with `q`
+    /// re-read every physics substep, so the PD applies `tau = Kp alpha a - Kd qd` (a torque
+    /// command in units of `Kp alpha`). Zero action leaves only the damping. With the force
+    /// curriculum's `action_scale_step`, `alpha` is HoST's action bound `beta`, lowered per env
+    /// as the robot learns (`ahc_env::ForceCurriculum`). [`SimConfig::joint_targets`] gives
+    /// the targets at the instant the action is applied.
+    Offset,
 }
 
 impl ActionMode {
@@ -124,7 +131,7 @@ impl ActionMode {
     ) -> &'a [f64; NUM_JOINTS] {
         match self {
             Self::Default => default_q,
-            Self::Current => q,
+            Self::Current | Self::Offset => q,
         }
     }
 }
@@ -226,7 +233,6 @@ impl SimConfig {
         }
     }
 
-    /// Policy step [s].
     /// The joint targets `action` asks for in this config's convention, at joint positions `q`
     /// (`ActionMode`) [rad].
     pub fn joint_targets(&self, q: &[f64; NUM_JOINTS], action: &[f32]) -> [f64; NUM_JOINTS] {
@@ -249,6 +255,7 @@ impl SimConfig {
         std::array::from_fn(|i| ((targets[i] - base[i]) / self.action_scale) as f32)
     }
 
+    /// Policy step [s].
     pub fn policy_dt(&self) -> f64 {
         self.dt * self.decimation as f64
     }

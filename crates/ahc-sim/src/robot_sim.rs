@@ -45,6 +45,9 @@ pub struct SimSnapshot {
     pub delay_substeps: usize,
     pub actuated: bool,
     pub state: RobotState,
+    /// Absent in states written before the action scale could change per env.
+    #[serde(default)]
+    pub action_scale: Option<f64>,
 }
 
 /// One robot in its own `MjData`.
@@ -163,6 +166,7 @@ impl RobotSim {
             delay_substeps: self.delay_substeps,
             actuated: self.actuated,
             state: self.state.clone(),
+            action_scale: Some(self.action_scale),
         }
     }
 
@@ -192,6 +196,9 @@ impl RobotSim {
         self.history_head = s.history_head;
         self.set_delay_substeps(s.delay_substeps)?;
         self.actuated = s.actuated;
+        if let Some(alpha) = s.action_scale {
+            self.set_action_scale(alpha)?;
+        }
         self.state = s.state.clone();
         self.last_divergence = None;
         Ok(())
@@ -223,7 +230,12 @@ impl RobotSim {
         self.data.forward();
         self.warnings = WarningCounts::read(&self.data);
         self.state.q_target = reset.q;
-        self.targets = [reset.q; TARGET_HISTORY];
+        // Offset mode keeps offsets from q in the history: none pending after a reset.
+        self.targets = if self.action_mode == ActionMode::Offset {
+            [[0.0; NUM_JOINTS]; TARGET_HISTORY]
+        } else {
+            [reset.q; TARGET_HISTORY]
+        };
         self.state.tau = [0.0; NUM_JOINTS];
         self.read_contacts();
         self.read_kinematics();
@@ -240,9 +252,30 @@ impl RobotSim {
             return self.diverged(DivergenceReason::NonFiniteAction { joint });
         }
         let mut target = [0.0; NUM_JOINTS];
+        if self.action_mode == ActionMode::Offset {
+            decode_action(&[0.0; NUM_JOINTS], self.action_scale, action, &mut target);
+            return self.step_commands(&target, true);
+        }
         let base = self.action_mode.base(&self.default_q, &self.state.q);
         decode_action(base, self.action_scale, action, &mut target);
         self.step_targets(&target)
+    }
+
+    /// The action scale `alpha` [rad per unit action] of this env.
+    pub fn action_scale(&self) -> f64 {
+        self.action_scale
+    }
+
+    /// Sets the action scale `alpha` (HoST's per-env action bound in `ActionMode::Offset`);
+    /// errors unless finite and > 0.
+    pub fn set_action_scale(&mut self, alpha: f64) -> Result<(), crate::SimError> {
+        if !(alpha > 0.0 && alpha.is_finite()) {
+            return Err(crate::SimError::Argument(format!(
+                "action scale {alpha} must be finite and > 0"
+            )));
+        }
+        self.action_scale = alpha;
+        Ok(())
     }
 
     /// Sets the actuation delay [physics substeps]: the PD tracks the target commanded that many
@@ -277,16 +310,33 @@ impl RobotSim {
 
     /// Like [`Self::step`] with joint position targets [rad] instead of actions.
     pub fn step_targets(&mut self, target: &[f64; NUM_JOINTS]) -> Option<DivergenceReason> {
+        self.step_commands(target, false)
+    }
+
+    /// One policy step toward `command` [rad]: the joint targets, or with `offset` the
+    /// targets' offsets from the joint positions of each substep (`ActionMode::Offset`). The
+    /// delay acts on the commands either way.
+    fn step_commands(
+        &mut self,
+        command: &[f64; NUM_JOINTS],
+        offset: bool,
+    ) -> Option<DivergenceReason> {
+        let target = command;
         self.last_divergence = None;
         self.history_head = (self.history_head + 1) % TARGET_HISTORY;
         self.targets[self.history_head] = *target;
         let mut tau = [0.0; NUM_JOINTS];
         let mut ctrl_now = [0.0; NUM_JOINTS];
         for k in 0..self.decimation {
-            let target = *self.delayed_target(k);
-            self.state.q_target = target;
+            let mut target = *self.delayed_target(k);
             {
                 let (qpos, qvel) = (self.data.qpos(), self.data.qvel());
+                if offset {
+                    for i in 0..NUM_JOINTS {
+                        target[i] += qpos[self.layout.qpos_adr[i]];
+                    }
+                }
+                self.state.q_target = target;
                 for i in 0..NUM_JOINTS {
                     let qd = qvel[self.layout.dof_adr[i]];
                     tau[i] = if self.actuated {

@@ -178,3 +178,49 @@ fn current_mode_actions_move_the_joints_from_where_they_are() {
     let t = cfg.joint_targets(&q, &a);
     assert!((t[2] - (0.2 + 0.25 * 0.4)).abs() < 1e-6);
 }
+
+/// `ActionMode::Offset` (HoST's convention as its code runs it): the target is re-based on the
+/// joint position every substep, so a constant action is a constant drive `Kp alpha a` (less
+/// damping) wherever the joint is, and the joint keeps going where Default mode would hold it.
+#[test]
+fn offset_mode_actions_are_torques_wherever_the_joint_is() {
+    let cfg = SimConfig {
+        fixed_base: true,
+        action_mode: ahc_sim::ActionMode::Offset,
+        torque_speed_limit: false,
+        decimation: 1, // one substep per step: the torque of a step is the one at its start
+        ..SimConfig::default()
+    };
+    let g1 = build_g1(&cfg, Ground::Plane).unwrap();
+    let mut sim = RobotSim::new(&g1, &cfg, [0.0; 3]);
+    let elbow = 19; // right elbow (paper order)
+    let mut push = [0.0f32; NUM_JOINTS];
+    push[elbow] = 0.4; // 0.1 rad at alpha 0.25
+    let start = sim.state().q[elbow];
+    assert_eq!(sim.state().qd[elbow], 0.0, "at rest after the reset");
+    assert!(sim.step(&push).is_none());
+    let (kp, _) = cfg.gains.per_joint();
+    let (tau, want) = (sim.state().tau[elbow], kp[elbow] * 0.25 * 0.4);
+    assert!(
+        (tau - want).abs() < 1e-9,
+        "tau {tau}, want Kp alpha a = {want}"
+    );
+    assert!((sim.state().q_target[elbow] - (start + 0.1)).abs() < 1e-9);
+    for _ in 0..39 {
+        assert!(sim.step(&push).is_none());
+    }
+    let moved = sim.state().q[elbow] - start;
+    // Default mode would hold the elbow 0.1 rad past the default; a torque keeps going.
+    assert!(moved > 0.2, "the elbow moved {moved:.3} rad in 0.2 s");
+    sim.set_action_scale(0.5).unwrap();
+    assert_eq!(sim.action_scale(), 0.5);
+    assert!(sim.set_action_scale(0.0).is_err());
+    let snap = sim.snapshot();
+    sim.set_action_scale(1.0).unwrap();
+    sim.restore(&snap).unwrap();
+    assert_eq!(
+        sim.action_scale(),
+        0.5,
+        "the snapshot keeps the action scale"
+    );
+}

@@ -31,7 +31,7 @@ pub struct TeacherPolicy {
 impl TeacherPolicy {
     /// Loads the newest complete checkpoint of the teacher run `run`; errors name the file.
     pub fn load(run: &Path) -> Result<Self, String> {
-        let cfg: TrainConfig = read_config(run)?;
+        let mut cfg: TrainConfig = read_config(run)?;
         let (iteration, dir) = Checkpoints::new(run, 0).latest().ok_or_else(|| {
             format!(
                 "{}: no complete checkpoint (train the teacher first: ahc train --task ... --out {})",
@@ -39,6 +39,17 @@ impl TeacherPolicy {
                 run.display()
             )
         })?;
+        // HoST's action bound moves the action scale while the teacher trains: the checkpoint
+        // records the one its actor was trained to (mean over the envs).
+        if cfg.env.recover.force_curriculum.action_scale_step > 0.0 {
+            let path = dir.join("curriculum.json");
+            let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let state: ahc_env::vec_env::CurriculumState =
+                serde_json::from_slice(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+            if let Some(alpha) = state.action_scale {
+                cfg.env.sim.action_scale = alpha;
+            }
+        }
         // The widths come from the env the teacher was trained on (one env is enough).
         let probe = VecEnv::new(cfg.env.clone(), 1, 1, 0).map_err(|e| e.to_string())?;
         let (h, d, p) = (
@@ -104,8 +115,8 @@ impl TeacherPolicy {
 
     /// `action_scale` of an env (its `sim.action_scale`) over the teacher's own: the factor that
     /// turns a teacher action into that env's units (both `q_default + alpha a`, so the same
-    /// joint target). Errors when either side uses `ActionMode::Current`, which has no such
-    /// factor.
+    /// joint target). Errors when either side acts relative to the current joint positions
+    /// (`ActionMode::Current` or `Offset`), which has no such factor.
     pub fn scale_ratio(&self, env: &ahc_sim::SimConfig) -> Result<f64, String> {
         let own = &self.cfg.env.sim;
         if own.action_mode != ahc_sim::ActionMode::Default
@@ -113,8 +124,13 @@ impl TeacherPolicy {
         {
             return Err(format!(
                 "{}: actions relative to the current joint positions (sim.action_mode = \
-                 \"current\") cannot be converted between policies; use \"default\"",
-                self.run.display()
+                 {:?}) cannot be converted between policies; use \"default\"",
+                self.run.display(),
+                if own.action_mode == ahc_sim::ActionMode::Default {
+                    env.action_mode
+                } else {
+                    own.action_mode
+                }
             ));
         }
         Ok(own.action_scale / env.action_scale)

@@ -402,6 +402,10 @@ pub fn train_until(
             cur.randomization_level,
         );
         row.insert("curriculum/lift_force".into(), cur.lift_force);
+        row.insert(
+            "curriculum/action_scale".into(),
+            cur.action_scale.unwrap_or(f64::NAN),
+        );
         row.insert("episode/stood_share".into(), nan(ep.stood_share));
         // What the recovery teacher does on its own: the envs whose force curriculum reached
         // 0 N, and the share of their episodes that stood (NaN when none ended, and for walk).

@@ -23,6 +23,13 @@ pub struct TeacherEval {
     row: Vec<f32>,
 }
 
+impl TeacherEval {
+    /// The simulator settings the teacher was trained with (its action convention).
+    pub fn sim(&self) -> &ahc_sim::SimConfig {
+        &self.teacher.cfg.env.sim
+    }
+}
+
 impl EvalPolicy for TeacherEval {
     fn act(&mut self, x: &PolicyInput) -> Result<Vec<f32>, String> {
         ahc_rl::teacher_env::write_actor_rows(x.history, x.obs, x.privileged, x.n, &mut self.row);
