@@ -542,16 +542,17 @@ impl VecEnv {
                 let max = self.initial_lift_force;
                 for &i in &done {
                     let ep = self.slots[i].finished.as_ref().expect("done");
-                    let df = if ep.recovered() {
-                        -fc.step
+                    // -1: less help, +1: more, 0: kept (`f64::signum` of 0 is 1).
+                    let sign = if ep.recovered() {
+                        -1.0
                     } else if ep.falls_after_standing > 0 {
-                        fc.step
+                        1.0
                     } else {
                         0.0
                     };
                     let f = &mut self.slots[i].lift_force;
-                    *f = (*f + df).clamp(0.0, max);
-                    move_action_bound(cfg, &mut self.slots[i], df.signum());
+                    *f = (*f + sign * fc.step).clamp(0.0, max);
+                    move_action_bound(cfg, &mut self.slots[i], sign);
                 }
             }
         }

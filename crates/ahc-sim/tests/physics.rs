@@ -201,11 +201,12 @@ fn offset_mode_actions_are_torques_wherever_the_joint_is() {
     assert!(sim.step(&push).is_none());
     let (kp, _) = cfg.gains.per_joint();
     let (tau, want) = (sim.state().tau[elbow], kp[elbow] * 0.25 * 0.4);
+    // The action is an f32: 0.4f32 is 0.4 to 6e-9.
     assert!(
-        (tau - want).abs() < 1e-9,
+        (tau - want).abs() < 1e-6,
         "tau {tau}, want Kp alpha a = {want}"
     );
-    assert!((sim.state().q_target[elbow] - (start + 0.1)).abs() < 1e-9);
+    assert!((sim.state().q_target[elbow] - (start + 0.1)).abs() < 1e-7);
     for _ in 0..39 {
         assert!(sim.step(&push).is_none());
     }
