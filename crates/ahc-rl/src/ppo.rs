@@ -47,6 +47,12 @@ pub struct PpoConfig {
     /// its state before each step (the teacher) also takes back the step that crossed it. Measured: the cpu walk preset
     /// at a fixed rate 1e-3 ran at mean KL 0.1-0.2 for 800 iterations, then one iteration
     /// reached 2.7, the next 189, and the walker collapsed (time-outs 0.9 -> 0).
+    ///
+    /// A step taken back also halves the learning rate (down to 1e-5); at a fixed rate
+    /// (`adaptive_lr = false`) each iteration without one grows it back by 1.5 up to
+    /// `learning_rate`. Without this the next iteration tries the same step from the same
+    /// state: the shipped walker, resumed at 1e-3, took no step in 33 iterations running (KL
+    /// of the first step 0.5-20) and its time-outs fell 0.85 -> 0.3.
     pub max_kl: f64,
     /// Weight of each reward group in the multi-critic advantage (empty: all 1).
     pub group_weights: Vec<f32>,
@@ -366,6 +372,11 @@ impl Ppo {
             }
         }
         stats.updates = steps;
+        if stats.undone {
+            self.learning_rate = (self.learning_rate / 2.0).max(1e-5);
+        } else if !self.cfg.adaptive_lr {
+            self.learning_rate = (self.learning_rate * 1.5).min(self.cfg.learning_rate);
+        }
         let k = f64::from(updates.max(1));
         stats.surrogate_loss /= k;
         stats.entropy /= k;

@@ -360,3 +360,60 @@ fn max_kl_stops_an_iteration_that_moves_the_policy_too_far() {
     );
     assert!(bounded.max_kl > 0.05);
 }
+
+/// The back-off of `max_kl` at a fixed rate: an iteration whose step was taken back halves the
+/// rate for the next one (without it the next iteration retries the same step from the same
+/// state), and clean iterations grow it back by 1.5 up to the configured rate.
+#[test]
+fn a_step_taken_back_halves_the_fixed_rate_until_clean_iterations_restore_it() {
+    /// `LinearAc` whose `update` reports "taken back" on the calls listed.
+    struct Undoing {
+        ac: LinearAc,
+        calls: usize,
+        undo_at: Vec<usize>,
+        rates: Vec<f64>,
+    }
+    impl ActorCritic for Undoing {
+        fn act(&mut self, obs: &[f32], critic: &[f32], rng: &mut dyn rand::RngCore) -> ActOut {
+            self.ac.act(obs, critic, rng)
+        }
+        fn values(&mut self, critic: &[f32]) -> Vec<f32> {
+            self.ac.values(critic)
+        }
+        fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
+            self.calls += 1;
+            self.rates.push(lr);
+            let mut u = self.ac.update(mb, cfg, lr);
+            u.undone = self.undo_at.contains(&self.calls);
+            u
+        }
+    }
+    let mut env = env::PointMass::new(64, 1);
+    let cfg = PpoConfig {
+        adaptive_lr: false,
+        learning_rate: 1e-3,
+        max_kl: 1e9,
+        ..PpoConfig::default()
+    };
+    let mut ppo = Ppo::new(cfg, &env);
+    // Iteration 1: 20 steps, iteration 2 stops at its 2nd call (21 + 1), 3 at its first (23).
+    let mut ac = Undoing {
+        ac: LinearAc::new(),
+        calls: 0,
+        undo_at: vec![22, 23],
+        rates: Vec::new(),
+    };
+    let mut rng = Pcg64Mcg::seed_from_u64(5);
+    let mut rates = Vec::new();
+    for _ in 0..6 {
+        let st = ppo.iteration(&mut env, &mut ac, &mut rng).unwrap();
+        rates.push(st.learning_rate);
+    }
+    let want = [1e-3, 1e-3, 5e-4, 2.5e-4, 3.75e-4, 5.625e-4];
+    assert!(
+        rates.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+        "{rates:?}"
+    );
+    assert_eq!(ac.calls, 20 + 2 + 1 + 3 * 20);
+    assert!((ppo.learning_rate - 5.625e-4 * 1.5).abs() < 1e-12);
+}
