@@ -204,6 +204,10 @@ pub struct IterationStats {
     pub update_seconds: f64,
 }
 
+/// Bounds of the learning rate under the KL rule and the step-back halving (rsl_rl's).
+const MIN_LEARNING_RATE: f64 = 1e-5;
+const MAX_LEARNING_RATE: f64 = 1e-2;
+
 /// PPO state across iterations.
 pub struct Ppo {
     pub cfg: PpoConfig,
@@ -346,9 +350,9 @@ impl Ppo {
                 lr_max = lr_max.max(self.learning_rate);
                 if self.cfg.adaptive_lr {
                     if u.kl > 2.0 * self.cfg.desired_kl {
-                        self.learning_rate = (self.learning_rate / 1.5).max(1e-5);
+                        self.learning_rate = (self.learning_rate / 1.5).max(MIN_LEARNING_RATE);
                     } else if u.kl < 0.5 * self.cfg.desired_kl && u.kl > 0.0 {
-                        self.learning_rate = (self.learning_rate * 1.5).min(1e-2);
+                        self.learning_rate = (self.learning_rate * 1.5).min(MAX_LEARNING_RATE);
                     }
                 }
                 stats.surrogate_loss += u.surrogate_loss;
@@ -373,7 +377,7 @@ impl Ppo {
         }
         stats.updates = steps;
         if stats.undone {
-            self.learning_rate = (self.learning_rate / 2.0).max(1e-5);
+            self.learning_rate = (self.learning_rate / 2.0).max(MIN_LEARNING_RATE);
         } else if !self.cfg.adaptive_lr {
             self.learning_rate = (self.learning_rate * 1.5).min(self.cfg.learning_rate);
         }

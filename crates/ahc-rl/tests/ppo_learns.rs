@@ -371,7 +371,6 @@ fn a_step_taken_back_halves_the_fixed_rate_until_clean_iterations_restore_it() {
         ac: LinearAc,
         calls: usize,
         undo_at: Vec<usize>,
-        rates: Vec<f64>,
     }
     impl ActorCritic for Undoing {
         fn act(&mut self, obs: &[f32], critic: &[f32], rng: &mut dyn rand::RngCore) -> ActOut {
@@ -382,7 +381,6 @@ fn a_step_taken_back_halves_the_fixed_rate_until_clean_iterations_restore_it() {
         }
         fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
             self.calls += 1;
-            self.rates.push(lr);
             let mut u = self.ac.update(mb, cfg, lr);
             u.undone = self.undo_at.contains(&self.calls);
             u
@@ -401,7 +399,6 @@ fn a_step_taken_back_halves_the_fixed_rate_until_clean_iterations_restore_it() {
         ac: LinearAc::new(),
         calls: 0,
         undo_at: vec![22, 23],
-        rates: Vec::new(),
     };
     let mut rng = Pcg64Mcg::seed_from_u64(5);
     let mut rates = Vec::new();

@@ -2,7 +2,8 @@
 //! each reward group (and the terms that differ most) in two cases, on the teacher's own env
 //! config with no lift force and no randomization:
 //! - `policy`: the teacher's mean action over 10 s episodes from the fallen start, split into
-//!   the steps with the head at or above 1 m (`policy, up`) and the rest (`policy, down`);
+//!   the steps with the head at or above `recover.terms.head_height_min` (1 m; `policy, up`)
+//!   and the rest (`policy, down`);
 //! - `still`: every env placed standing at rest in the default pose before each step, with a
 //!   zero action: the best a robot standing still can be paid for one step.
 //!
@@ -22,7 +23,6 @@ use ahc_sim::ResetState;
 use ahc_train::teacher_policy::TeacherPolicy;
 
 /// Sums of per-step term values and the number of steps summed.
-#[derive(Clone)]
 struct Tally {
     terms: Vec<f64>,
     steps: usize,
@@ -60,6 +60,7 @@ fn main() -> Result<(), String> {
     cfg.randomization.set_all(false);
     cfg.recover.force_curriculum.enabled = false;
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
+    let up_height = cfg.recover.terms.head_height_min as f32;
 
     let mut env = VecEnv::new(cfg.clone(), envs, 0, 7).map_err(|e| e.to_string())?;
     let terms = env.terms();
@@ -70,7 +71,7 @@ fn main() -> Result<(), String> {
         env.step(&policy.mean(&rows)).map_err(|e| e.to_string())?;
         let head = env.head_heights();
         for (i, slot) in env.slots().iter().enumerate() {
-            if head[i] >= 1.0 {
+            if head[i] >= up_height {
                 up.add(&slot.term_values);
             } else {
                 down.add(&slot.term_values);
@@ -78,9 +79,8 @@ fn main() -> Result<(), String> {
         }
     }
 
+    let standing = ResetState::standing([0.0, 0.0, 0.0], 0.76, cfg.sim.default_q());
     let mut env = VecEnv::new(cfg, envs, 0, 7).map_err(|e| e.to_string())?;
-    let q = env.slots()[0].sim.reset_state().q;
-    let standing = ResetState::standing([0.0, 0.0, 0.0], 0.76, q);
     let mut still = Tally::new(terms.len());
     for _ in 0..50 {
         for i in 0..envs {
@@ -105,9 +105,7 @@ fn main() -> Result<(), String> {
         "{:<28} {:>12} {:>12} {:>12}",
         "group / term", "policy, up", "policy, down", "still"
     );
-    let mut groups: Vec<&str> = terms.iter().map(|t| t.2).collect();
-    groups.dedup();
-    for g in groups {
+    for g in env.group_names() {
         let sum = |t: &Tally| {
             (0..terms.len())
                 .filter(|&k| terms[k].2 == g)
