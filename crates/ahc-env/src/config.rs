@@ -199,6 +199,14 @@ pub struct RecoverConfig {
     pub spawn_height: f64,
     /// Share of prone starts (the rest are supine).
     pub prone_share: f64,
+    /// Share of training episodes that start standing in the default pose, actuated from the
+    /// first step and without the upward force, instead of fallen (neither HoST nor the paper
+    /// has them; 0 by default). They teach the balance that a policy which gets up needs to
+    /// stay up (the post-task group pays from the first step), in the spirit of reference state
+    /// initialization. They are left out of the curricula (force, terrain level,
+    /// randomization level) and of the recovery statistics, which describe fallen starts only;
+    /// `episode/standing_start_kept_share` reports them. Never used by the evaluation scene.
+    pub standing_start_share: f64,
     /// Termination: any joint faster than this [rad/s] (HoST: 300).
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
@@ -233,6 +241,7 @@ impl Default for RecoverConfig {
             unactuated: 0.6,
             spawn_height: 0.5,
             prone_share: 0.5,
+            standing_start_share: 0.0,
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
             terminate_fall_after_standing: false,
@@ -431,6 +440,13 @@ impl EnvConfig {
                 "recover.prone_share",
                 r.prone_share,
                 "must be in [0, 1]",
+            ));
+        }
+        if !(0.0..1.0).contains(&r.standing_start_share) {
+            return Err(EnvError::config(
+                "recover.standing_start_share",
+                r.standing_start_share,
+                "must be in [0, 1) (some episodes must start fallen)",
             ));
         }
         if !(r.fall_base_height > 0.0 && r.fall_base_height < r.terms.head_height_min) {

@@ -100,6 +100,8 @@ pub struct FinishedEpisode {
     pub lift_force: f64,
     /// Recover: falls from standing in the episode (`StepContext::fell_after_standing`).
     pub falls_after_standing: usize,
+    /// Recover: the episode started standing (`recover.standing_start_share`), not fallen.
+    pub standing_start: bool,
 }
 
 impl FinishedEpisode {
@@ -179,6 +181,8 @@ pub struct SlotSnapshot {
     stood: bool,
     #[serde(default)]
     falls_after_standing: usize,
+    #[serde(default)]
+    standing_start: bool,
 }
 
 pub struct Slot {
@@ -228,6 +232,8 @@ pub struct Slot {
     stood: bool,
     /// Falls from standing this episode.
     falls_after_standing: usize,
+    /// Recover: this episode started standing (`recover.standing_start_share`).
+    standing_start: bool,
 }
 
 impl Slot {
@@ -273,6 +279,7 @@ impl Slot {
             shortened: false,
             stood: false,
             falls_after_standing: 0,
+            standing_start: false,
             halted: false,
         };
         slot.reset(sh, sh.cfg.randomization.curriculum.start_level());
@@ -283,6 +290,16 @@ impl Slot {
             slot.shortened = true;
         }
         slot
+    }
+
+    /// Recover: whether the episode being reset starts standing (`recover.standing_start_share`;
+    /// never in the evaluation scene). Sets `standing_start`; draws from the env's stream only
+    /// when the share is above 0, so runs without standing starts keep their random sequence.
+    fn draw_standing_start(&mut self, sh: &Shared) -> bool {
+        let share = sh.cfg.recover.standing_start_share;
+        self.standing_start =
+            share > 0.0 && Self::eval_scene(sh).is_none() && self.rng.random::<f64>() < share;
+        self.standing_start
     }
 
     /// Policy steps of a full episode of the configured task.
@@ -338,6 +355,12 @@ impl Slot {
                 s.base_quat = yaw_q;
                 s
             }
+            TaskKind::Recover if self.draw_standing_start(sh) => {
+                let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
+                s.base_pos[2] = ground + cfg.sim.standing_height;
+                s.base_quat = yaw_q;
+                s
+            }
             TaskKind::Recover => {
                 // Supine: pitched -90 deg about y (chest up); prone: +90 deg (HoST's starts).
                 let prone = self.rng.random::<f64>() < cfg.recover.prone_share;
@@ -383,8 +406,10 @@ impl Slot {
         self.step_budget = Self::full_budget(cfg);
         self.shortened = false;
         self.unactuated_steps = match cfg.task {
-            TaskKind::Recover => (cfg.recover.unactuated / cfg.sim.policy_dt()).round() as usize,
-            TaskKind::Walk => 0,
+            TaskKind::Recover if !self.standing_start => {
+                (cfg.recover.unactuated / cfg.sim.policy_dt()).round() as usize
+            }
+            TaskKind::Recover | TaskKind::Walk => 0,
         };
         self.sim.set_actuated(self.unactuated_steps == 0);
         self.term_sums.iter_mut().for_each(|v| *v = 0.0);
@@ -438,6 +463,7 @@ impl Slot {
             halted: self.halted,
             stood: self.stood,
             falls_after_standing: self.falls_after_standing,
+            standing_start: self.standing_start,
         }
     }
 
@@ -502,6 +528,7 @@ impl Slot {
         self.halted = s.halted;
         self.stood = s.stood;
         self.falls_after_standing = s.falls_after_standing;
+        self.standing_start = s.standing_start;
         Ok(())
     }
 
@@ -609,8 +636,13 @@ impl Slot {
                 distance,
                 divergence: self.sim.last_divergence.as_ref().map(|r| r.to_string()),
                 shortened: self.shortened,
-                lift_force: self.lift_force,
+                lift_force: if self.standing_start {
+                    0.0
+                } else {
+                    self.lift_force
+                },
                 falls_after_standing: self.falls_after_standing,
+                standing_start: self.standing_start,
             });
             // The VecEnv may move the origin (curriculum) before calling `reset`.
             return;
@@ -694,12 +726,14 @@ impl Slot {
     fn apply_lift(&mut self, sh: &Shared) {
         let pelvis = sh.g1.layout.pelvis;
         let upright = -self.sim.state().gravity[2];
-        let f =
-            if self.lift_force > 0.0 && upright > sh.cfg.recover.force_curriculum.min_uprightness {
-                self.lift_force
-            } else {
-                0.0
-            };
+        let f = if self.lift_force > 0.0
+            && !self.standing_start
+            && upright > sh.cfg.recover.force_curriculum.min_uprightness
+        {
+            self.lift_force
+        } else {
+            0.0
+        };
         let xfrc = self.sim.data_mut().xfrc_applied_mut();
         xfrc[pelvis] = [0.0, 0.0, f, 0.0, 0.0, 0.0];
         if !self.perturbation.is_empty() {

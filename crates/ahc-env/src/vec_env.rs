@@ -70,6 +70,12 @@ pub struct EpisodeStats {
     /// First episodes cut short by `random_initial_episode_length`, left out of every
     /// statistic above (`count` included).
     pub shortened: usize,
+    /// Recover: episodes that started standing (`recover.standing_start_share`), left out of
+    /// every statistic above (`count` included).
+    pub standing_starts: usize,
+    /// Share of `standing_starts` still up at the time-out without a fall on the way
+    /// ([`FinishedEpisode::recovered`]); None when none ended.
+    pub standing_start_kept_share: Option<f64>,
 }
 
 /// The curricula's state, saved with a checkpoint so that a resumed run goes on where it
@@ -485,8 +491,9 @@ impl VecEnv {
         if let (Some(cur), Some(t)) = (&mut self.curriculum, &self.shared.terrain) {
             for &i in &done {
                 let ep = self.slots[i].finished.as_ref().expect("done");
-                if ep.shortened {
-                    continue; // cut short by design: says nothing about the level
+                if ep.shortened || ep.standing_start {
+                    // Cut short by design, or no recovery to judge: says nothing about the level.
+                    continue;
                 }
                 let mv = match cfg.task {
                     TaskKind::Walk => {
@@ -517,7 +524,18 @@ impl VecEnv {
             // passes the threshold, those envs (and only those) lose `step` newtons of their
             // own force.
             ForceRule::HeadHeight => {
-                let mean_head = done
+                let fallen: Vec<usize> = done
+                    .iter()
+                    .copied()
+                    .filter(|&i| {
+                        !self.slots[i]
+                            .finished
+                            .as_ref()
+                            .expect("done")
+                            .standing_start
+                    })
+                    .collect();
+                let mean_head = fallen
                     .iter()
                     .map(|&i| {
                         self.slots[i]
@@ -527,9 +545,9 @@ impl VecEnv {
                             .final_head_height
                     })
                     .sum::<f64>()
-                    / done.len() as f64;
+                    / fallen.len().max(1) as f64;
                 if mean_head > fc.head_height {
-                    for &i in &done {
+                    for &i in &fallen {
                         let f = &mut self.slots[i].lift_force;
                         *f = (*f - fc.step).max(0.0);
                         move_action_bound(cfg, &mut self.slots[i], -1.0);
@@ -543,7 +561,9 @@ impl VecEnv {
                 for &i in &done {
                     let ep = self.slots[i].finished.as_ref().expect("done");
                     // -1: less help, +1: more, 0: kept (`f64::signum` of 0 is 1).
-                    let sign = if ep.recovered() {
+                    let sign = if ep.standing_start {
+                        0.0
+                    } else if ep.recovered() {
                         -1.0
                     } else if ep.falls_after_standing > 0 {
                         1.0
@@ -585,7 +605,7 @@ impl VecEnv {
         }
         for &i in done {
             let ep = self.slots[i].finished.as_ref().expect("done");
-            if ep.shortened {
+            if ep.shortened || ep.standing_start {
                 continue;
             }
             self.window.0 += usize::from(ep.succeeded(cfg.task));
@@ -747,9 +767,14 @@ impl VecEnv {
         let (eps, cut): (Vec<_>, Vec<_>) = std::mem::take(&mut self.finished)
             .into_iter()
             .partition(|e| !e.shortened);
+        let (standing, eps): (Vec<_>, Vec<_>) = eps.into_iter().partition(|e| e.standing_start);
         let mut st = EpisodeStats {
             count: eps.len(),
             shortened: cut.len(),
+            standing_starts: standing.len(),
+            standing_start_kept_share: (!standing.is_empty()).then(|| {
+                standing.iter().filter(|e| e.recovered()).count() as f64 / standing.len() as f64
+            }),
             ..EpisodeStats::default()
         };
         if eps.is_empty() {

@@ -530,3 +530,71 @@ fn the_recovered_force_rule_follows_each_envs_own_episodes() {
         "env 0 stood at the end too"
     );
 }
+
+#[test]
+fn standing_starts_are_actuated_unassisted_and_kept_out_of_the_recovery_statistics() {
+    // `recover.standing_start_share`: that share of the episodes starts upright in the default
+    // pose, actuated from the first step and without the lift; the rest start fallen and limp.
+    // Standing starts move no curriculum and are reported apart from the recovery statistics.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.standing_start_share = 0.5;
+    cfg.recover.episode_length = 0.8; // 40 steps; fallen starts are limp for the first 30
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.rule = ahc_env::config::ForceRule::Recovered;
+    cfg.recover.force_curriculum.min_uprightness = -2.0; // lift whatever the posture
+    let n = 32;
+    let mut env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+    let f0 = env.lift_force();
+    let up: Vec<bool> = env
+        .slots()
+        .iter()
+        .map(|s| -s.sim.state().gravity[2] > 0.99)
+        .collect();
+    let standing = up.iter().filter(|u| **u).count();
+    assert!(
+        (6..=26).contains(&standing),
+        "about half start standing: {standing} of {n}"
+    );
+    for (s, &u) in env.slots().iter().zip(&up) {
+        let g = s.sim.state().gravity;
+        assert!(
+            u || (g[0].abs() - 1.0).abs() < 1e-9,
+            "fallen otherwise: {g:?}"
+        );
+    }
+    env.step(&vec![0.0f32; n * 20]).unwrap();
+    for (s, &u) in env.slots().iter().zip(&up) {
+        let torque = s.sim.state().tau.iter().any(|t| *t != 0.0);
+        assert_eq!(torque, u, "standing starts are actuated, fallen ones limp");
+        let lifted = s.sim.data().xfrc_applied().iter().any(|w| w[2] != 0.0);
+        assert_eq!(lifted, !u, "only fallen starts get the lift");
+    }
+    for _ in 1..40 {
+        env.step(&vec![0.0f32; n * 20]).unwrap();
+    }
+    let st = env.drain_episodes();
+    assert_eq!(st.standing_starts, standing);
+    assert_eq!(
+        st.count,
+        n - standing,
+        "the statistics hold the fallen starts only"
+    );
+    assert_eq!(st.stood_share, 0.0, "no fallen start got up in 0.8 s");
+    assert_eq!(
+        st.standing_start_kept_share,
+        Some(1.0),
+        "the PD holds the default pose for 0.8 s"
+    );
+    // No fallen start recovered or fell from standing, and the standing ones count for
+    // nothing: every force is where it started.
+    let forces = env.curriculum_state().lift_forces;
+    assert!(
+        forces.iter().all(|f| (f - f0).abs() < 1e-9),
+        "{f0}: {forces:?}"
+    );
+    // A share of 1 would leave no fallen start to learn from.
+    cfg.recover.standing_start_share = 1.0;
+    let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.standing_start_share"), "{err}");
+}
