@@ -442,11 +442,11 @@ impl EnvConfig {
                 "must be in [0, 1]",
             ));
         }
-        if !(0.0..1.0).contains(&r.standing_start_share) {
+        if !(0.0..=1.0).contains(&r.standing_start_share) {
             return Err(EnvError::config(
                 "recover.standing_start_share",
                 r.standing_start_share,
-                "must be in [0, 1) (some episodes must start fallen)",
+                "must be in [0, 1]",
             ));
         }
         if !(r.fall_base_height > 0.0 && r.fall_base_height < r.terms.head_height_min) {

@@ -102,6 +102,8 @@ pub struct FinishedEpisode {
     pub falls_after_standing: usize,
     /// Recover: the episode started standing (`recover.standing_start_share`), not fallen.
     pub standing_start: bool,
+    /// Recover: the policy step of the first fall from standing (None: no fall).
+    pub first_fall_step: Option<usize>,
 }
 
 impl FinishedEpisode {
@@ -183,6 +185,8 @@ pub struct SlotSnapshot {
     falls_after_standing: usize,
     #[serde(default)]
     standing_start: bool,
+    #[serde(default)]
+    first_fall_step: Option<usize>,
 }
 
 pub struct Slot {
@@ -234,6 +238,8 @@ pub struct Slot {
     falls_after_standing: usize,
     /// Recover: this episode started standing (`recover.standing_start_share`).
     standing_start: bool,
+    /// Recover: the step of this episode's first fall from standing.
+    first_fall_step: Option<usize>,
 }
 
 impl Slot {
@@ -280,6 +286,7 @@ impl Slot {
             stood: false,
             falls_after_standing: 0,
             standing_start: false,
+            first_fall_step: None,
             halted: false,
         };
         slot.reset(sh, sh.cfg.randomization.curriculum.start_level());
@@ -395,6 +402,7 @@ impl Slot {
         self.halted = false;
         self.stood = false;
         self.falls_after_standing = 0;
+        self.first_fall_step = None;
         self.finished = None;
         self.command_timer = 0.0;
         self.push_timer = 0.0;
@@ -464,6 +472,7 @@ impl Slot {
             stood: self.stood,
             falls_after_standing: self.falls_after_standing,
             standing_start: self.standing_start,
+            first_fall_step: self.first_fall_step,
         }
     }
 
@@ -529,6 +538,7 @@ impl Slot {
         self.stood = s.stood;
         self.falls_after_standing = s.falls_after_standing;
         self.standing_start = s.standing_start;
+        self.first_fall_step = s.first_fall_step;
         Ok(())
     }
 
@@ -569,6 +579,7 @@ impl Slot {
                 fell_after_standing = true;
                 self.stood = false;
                 self.falls_after_standing += 1;
+                self.first_fall_step.get_or_insert(self.steps);
             }
         }
         let ctx = StepContext {
@@ -643,6 +654,7 @@ impl Slot {
                 },
                 falls_after_standing: self.falls_after_standing,
                 standing_start: self.standing_start,
+                first_fall_step: self.first_fall_step,
             });
             // The VecEnv may move the origin (curriculum) before calling `reset`.
             return;

@@ -76,6 +76,9 @@ pub struct EpisodeStats {
     /// Share of `standing_starts` still up at the time-out without a fall on the way
     /// ([`FinishedEpisode::recovered`]); None when none ended.
     pub standing_start_kept_share: Option<f64>,
+    /// Mean time the `standing_starts` stayed up before their first fall (the whole episode
+    /// without one) [s]; None when none ended.
+    pub standing_start_seconds_up: Option<f64>,
 }
 
 /// The curricula's state, saved with a checkpoint so that a resumed run goes on where it
@@ -774,6 +777,14 @@ impl VecEnv {
             standing_starts: standing.len(),
             standing_start_kept_share: (!standing.is_empty()).then(|| {
                 standing.iter().filter(|e| e.recovered()).count() as f64 / standing.len() as f64
+            }),
+            standing_start_seconds_up: (!standing.is_empty()).then(|| {
+                let dt = self.shared.cfg.sim.policy_dt();
+                standing
+                    .iter()
+                    .map(|e| e.first_fall_step.unwrap_or(e.length) as f64 * dt)
+                    .sum::<f64>()
+                    / standing.len() as f64
             }),
             ..EpisodeStats::default()
         };

@@ -586,6 +586,8 @@ fn standing_starts_are_actuated_unassisted_and_kept_out_of_the_recovery_statisti
         Some(1.0),
         "the PD holds the default pose for 0.8 s"
     );
+    let up = st.standing_start_seconds_up.unwrap();
+    assert!((up - 0.8).abs() < 1e-9, "up the whole episode: {up} s");
     // No fallen start recovered or fell from standing, and the standing ones count for
     // nothing: every force is where it started.
     let forces = env.curriculum_state().lift_forces;
@@ -593,8 +595,7 @@ fn standing_starts_are_actuated_unassisted_and_kept_out_of_the_recovery_statisti
         forces.iter().all(|f| (f - f0).abs() < 1e-9),
         "{f0}: {forces:?}"
     );
-    // A share of 1 would leave no fallen start to learn from.
-    cfg.recover.standing_start_share = 1.0;
+    cfg.recover.standing_start_share = 1.5;
     let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
     assert!(err.contains("recover.standing_start_share"), "{err}");
 }

@@ -5,10 +5,12 @@
 //! head ever reached 1 m, the share that fell (base below 0.5 m) after reaching it, the mean
 //! number of such falls per episode (the rule re-arms when the head is up again), the share
 //! that succeeded by the evaluation's rule (up at the end, never fallen after reaching 1 m),
-//! and the mean final head height.
+//! the mean final head height, and the mean seconds from first reaching 1 m to the first fall
+//! (to the end without one). START `standing` starts every episode standing in the default pose
+//! instead (`recover.standing_start_share = 1`): the balance alone.
 //!
 //! ```sh
-//! cargo run --release -p ahc-train --example recover_probe -- RUN [ENVS=64] [FACTORS=0,0.5,1]
+//! cargo run --release -p ahc-train --example recover_probe -- RUN [ENVS=64] [FACTORS=0,0.5,1] [START=fallen]
 //! ```
 
 use std::path::PathBuf;
@@ -34,22 +36,29 @@ fn main() -> Result<(), String> {
         .split(',')
         .map(|s| s.parse().map_err(|e| format!("FACTORS ({s}): {e}")))
         .collect::<Result<_, String>>()?;
+    let standing = match args.get(3).map_or("fallen", String::as_str) {
+        "fallen" => false,
+        "standing" => true,
+        other => return Err(format!("START: {other} (fallen or standing)")),
+    };
     let policy = TeacherPolicy::load(&run)?;
     let mut cfg = policy.cfg.env.clone();
+    cfg.recover.standing_start_share = if standing { 1.0 } else { 0.0 };
     cfg.random_initial_episode_length = false;
     cfg.randomization.set_all(false);
     cfg.recover.force_curriculum.enabled = false;
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
     let std: Vec<f32> = policy.log_std().iter().map(|v| v.exp()).collect();
     println!(
-        "{} (iteration {}): {envs} envs x {} s, no lift, no randomization",
+        "{} (iteration {}): {envs} envs x {} s from {} starts, no lift, no randomization",
         run.display(),
         policy.iteration,
-        cfg.recover.episode_length
+        cfg.recover.episode_length,
+        if standing { "standing" } else { "fallen" }
     );
     println!(
-        "{:>7} {:>10} {:>10} {:>11} {:>6} {:>8} {:>11}",
-        "factor", "stood_end", "reached_1m", "fell_after", "falls", "success", "final_head"
+        "{:>7} {:>10} {:>10} {:>11} {:>6} {:>8} {:>11} {:>6}",
+        "factor", "stood_end", "reached_1m", "fell_after", "falls", "success", "final_head", "up_s"
     );
     for &f in &factors {
         let mut env = VecEnv::new(cfg.clone(), envs, 0, 7).map_err(|e| e.to_string())?;
@@ -57,6 +66,8 @@ fn main() -> Result<(), String> {
         let mut rows = Vec::new();
         let (mut reached, mut fell) = (vec![false; envs], vec![false; envs]);
         let (mut up, mut falls) = (vec![false; envs], vec![0usize; envs]);
+        // Steps from first reaching 1 m to the first fall (counted while `up_steps` runs).
+        let (mut up_steps, mut first_fall) = (vec![0usize; envs], vec![false; envs]);
         for _ in 0..steps - 1 {
             write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
             let mut a = policy.mean(&rows);
@@ -75,6 +86,10 @@ fn main() -> Result<(), String> {
                 if up[i] && base[i] < 0.5 {
                     up[i] = false;
                     falls[i] += 1;
+                    first_fall[i] = true;
+                }
+                if reached[i] && !first_fall[i] {
+                    up_steps[i] += 1;
                 }
             }
         }
@@ -82,13 +97,14 @@ fn main() -> Result<(), String> {
         let share = |c: usize| c as f64 / envs as f64;
         let success = (0..envs).filter(|&i| head[i] >= 1.0 && !fell[i]).count();
         println!(
-            "{f:>7.2} {:>10.3} {:>10.3} {:>11.3} {:>6.2} {:>8.3} {:>11.3}",
+            "{f:>7.2} {:>10.3} {:>10.3} {:>11.3} {:>6.2} {:>8.3} {:>11.3} {:>6.2}",
             share(head.iter().filter(|h| **h >= 1.0).count()),
             share(reached.iter().filter(|r| **r).count()),
             share(fell.iter().filter(|r| **r).count()),
             falls.iter().sum::<usize>() as f64 / envs as f64,
             share(success),
-            head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64
+            head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64,
+            up_steps.iter().sum::<usize>() as f64 * cfg.sim.policy_dt() / envs as f64
         );
     }
     Ok(())

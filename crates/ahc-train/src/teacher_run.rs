@@ -440,10 +440,15 @@ pub fn train_until(
             recover_only(ep.mean_falls_after_standing),
         );
         // Standing starts (`recover.standing_start_share`), kept out of the statistics above:
-        // the share still up at the time-out without a fall (NaN when none ended).
+        // the share still up at the time-out without a fall, and the mean seconds up before
+        // the first fall (NaN when none ended).
         row.insert(
             "episode/standing_start_kept_share".into(),
             ep.standing_start_kept_share.unwrap_or(f64::NAN),
+        );
+        row.insert(
+            "episode/standing_start_seconds_up".into(),
+            ep.standing_start_seconds_up.unwrap_or(f64::NAN),
         );
         // How episodes ended, as shares of those that ended: time-outs (the walk target), and
         // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
