@@ -60,3 +60,35 @@ fn the_shipped_walking_teacher_still_walks_for_20_s() {
         "only {up} of 32 envs stayed up for 20 s with the shipped walking teacher"
     );
 }
+
+/// `policies/recover-balance-probe` (the recovery task with 90 % standing starts at action
+/// scale 0.25; 81 % of its standing starts kept up for 10 s at the end of training): every
+/// episode started standing, no lift, its own config otherwise, 32 envs x 500 policy steps
+/// (10 s, 1.6e4 env steps); at least 28 of 32 (87.5 %) are still up at the time-out without a
+/// fall. Measured when shipped (checkpoint 240): 32 of 32. Its run's policy at iterations 40-59
+/// stayed up 1.2 s on average.
+#[test]
+fn the_shipped_balance_probe_still_keeps_standing_starts_up_for_10_s() {
+    let run =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../policies/recover-balance-probe");
+    let policy = TeacherPolicy::load(&run).unwrap();
+    let mut cfg = policy.cfg.env.clone();
+    cfg.random_initial_episode_length = false;
+    cfg.recover.standing_start_share = 1.0;
+    let n = 32;
+    let mut env = VecEnv::new(cfg, n, 0, 1).unwrap();
+    let mut rows = Vec::new();
+    for _ in 0..500 {
+        write_actor_rows(&env.history, &env.obs, &env.privileged, n, &mut rows);
+        let actions = policy.mean_for_env(&rows, &env.config().sim).unwrap();
+        env.step(&actions).unwrap();
+    }
+    let st = env.drain_episodes();
+    assert_eq!(st.standing_starts, n, "one full episode per env");
+    let kept = (st.standing_start_kept_share.unwrap() * n as f64).round() as usize;
+    eprintln!("recover-balance-probe: {kept} of {n} standing starts kept up for 10 s");
+    assert!(
+        kept >= 28,
+        "only {kept} of {n} standing starts stayed up for 10 s"
+    );
+}
