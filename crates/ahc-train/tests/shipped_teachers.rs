@@ -62,7 +62,7 @@ fn the_shipped_walking_teacher_still_walks_for_20_s() {
 }
 
 /// `policies/recover-balance-probe` (the recovery task with 90 % standing starts at action
-/// scale 0.25; 81 % of its standing starts kept up for 10 s at the end of training): every
+/// scale 0.25; 78 % of its standing starts kept up for 10 s at the end of training): every
 /// episode started standing, no lift, its own config otherwise, 32 envs x 500 policy steps
 /// (10 s, 1.6e4 env steps); at least 28 of 32 (87.5 %) are still up at the time-out without a
 /// fall. Measured when shipped (checkpoint 240): 32 of 32. Its run's policy at iterations 40-59
