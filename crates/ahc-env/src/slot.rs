@@ -355,39 +355,34 @@ impl Slot {
         };
         let yaw_q = quat_from_axis_angle([0.0, 0.0, 1.0], yaw);
         let ground = self.origin[2];
-        let start = match cfg.task {
-            TaskKind::Walk => {
-                let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
-                s.base_pos[2] = ground + cfg.sim.standing_height;
-                s.base_quat = yaw_q;
-                s
-            }
-            TaskKind::Recover if self.draw_standing_start(sh) => {
-                let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
-                s.base_pos[2] = ground + cfg.sim.standing_height;
-                s.base_quat = yaw_q;
-                s
-            }
-            TaskKind::Recover => {
-                // Supine: pitched -90 deg about y (chest up); prone: +90 deg (HoST's starts).
-                let prone = self.rng.random::<f64>() < cfg.recover.prone_share;
-                let pitch = if prone {
-                    std::f64::consts::FRAC_PI_2
-                } else {
-                    -std::f64::consts::FRAC_PI_2
-                };
-                let p = quat_from_axis_angle([0.0, 1.0, 0.0], pitch);
-                ResetState {
-                    base_pos: [
-                        self.origin[0],
-                        self.origin[1],
-                        ground + cfg.recover.spawn_height,
-                    ],
-                    base_quat: quat_mul(&yaw_q, &p),
-                    base_vel: [0.0; 6],
-                    q,
-                    qd: [0.0; NUM_JOINTS],
-                }
+        let upright = match cfg.task {
+            TaskKind::Walk => true,
+            TaskKind::Recover => self.draw_standing_start(sh),
+        };
+        let start = if upright {
+            let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
+            s.base_pos[2] = ground + cfg.sim.standing_height;
+            s.base_quat = yaw_q;
+            s
+        } else {
+            // Supine: pitched -90 deg about y (chest up); prone: +90 deg (HoST's starts).
+            let prone = self.rng.random::<f64>() < cfg.recover.prone_share;
+            let pitch = if prone {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                -std::f64::consts::FRAC_PI_2
+            };
+            let p = quat_from_axis_angle([0.0, 1.0, 0.0], pitch);
+            ResetState {
+                base_pos: [
+                    self.origin[0],
+                    self.origin[1],
+                    ground + cfg.recover.spawn_height,
+                ],
+                base_quat: quat_mul(&yaw_q, &p),
+                base_vel: [0.0; 6],
+                q,
+                qd: [0.0; NUM_JOINTS],
             }
         };
         self.sim.set_reset_state(start.clone());
@@ -647,11 +642,7 @@ impl Slot {
                 distance,
                 divergence: self.sim.last_divergence.as_ref().map(|r| r.to_string()),
                 shortened: self.shortened,
-                lift_force: if self.standing_start {
-                    0.0
-                } else {
-                    self.lift_force
-                },
+                lift_force: self.lift_force,
                 falls_after_standing: self.falls_after_standing,
                 standing_start: self.standing_start,
                 first_fall_step: self.first_fall_step,

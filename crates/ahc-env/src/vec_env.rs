@@ -491,12 +491,23 @@ impl VecEnv {
             }
             return;
         }
+        // The episodes the curricula judge: not the standing starts (no recovery to judge).
+        let judged: Vec<usize> = done
+            .iter()
+            .copied()
+            .filter(|&i| {
+                !self.slots[i]
+                    .finished
+                    .as_ref()
+                    .expect("done")
+                    .standing_start
+            })
+            .collect();
         if let (Some(cur), Some(t)) = (&mut self.curriculum, &self.shared.terrain) {
-            for &i in &done {
+            for &i in &judged {
                 let ep = self.slots[i].finished.as_ref().expect("done");
-                if ep.shortened || ep.standing_start {
-                    // Cut short by design, or no recovery to judge: says nothing about the level.
-                    continue;
+                if ep.shortened {
+                    continue; // cut short by design: says nothing about the level
                 }
                 let mv = match cfg.task {
                     TaskKind::Walk => {
@@ -527,18 +538,7 @@ impl VecEnv {
             // passes the threshold, those envs (and only those) lose `step` newtons of their
             // own force.
             ForceRule::HeadHeight => {
-                let fallen: Vec<usize> = done
-                    .iter()
-                    .copied()
-                    .filter(|&i| {
-                        !self.slots[i]
-                            .finished
-                            .as_ref()
-                            .expect("done")
-                            .standing_start
-                    })
-                    .collect();
-                let mean_head = fallen
+                let mean_head = judged
                     .iter()
                     .map(|&i| {
                         self.slots[i]
@@ -548,9 +548,9 @@ impl VecEnv {
                             .final_head_height
                     })
                     .sum::<f64>()
-                    / fallen.len().max(1) as f64;
+                    / judged.len().max(1) as f64;
                 if mean_head > fc.head_height {
-                    for &i in &fallen {
+                    for &i in &judged {
                         let f = &mut self.slots[i].lift_force;
                         *f = (*f - fc.step).max(0.0);
                         move_action_bound(cfg, &mut self.slots[i], -1.0);
@@ -561,12 +561,10 @@ impl VecEnv {
             // force by `step`, a fall from standing raises it again (up to the initial force).
             ForceRule::Recovered => {
                 let max = self.initial_lift_force;
-                for &i in &done {
+                for &i in &judged {
                     let ep = self.slots[i].finished.as_ref().expect("done");
                     // -1: less help, +1: more, 0: kept (`f64::signum` of 0 is 1).
-                    let sign = if ep.standing_start {
-                        0.0
-                    } else if ep.recovered() {
+                    let sign = if ep.recovered() {
                         -1.0
                     } else if ep.falls_after_standing > 0 {
                         1.0
@@ -579,7 +577,7 @@ impl VecEnv {
                 }
             }
         }
-        self.update_randomization_level(&done);
+        self.update_randomization_level(&judged);
         for &i in &done {
             let ep = self.slots[i].finished.clone().expect("done");
             self.finished.push(ep);
@@ -596,8 +594,8 @@ impl VecEnv {
         }
     }
 
-    /// The randomization curriculum: counts the finished episodes `done` into the window and
-    /// moves the level when the window is full ([`RandomizationCurriculum`]).
+    /// The randomization curriculum: counts the finished episodes `done` (no standing starts)
+    /// into the window and moves the level when the window is full ([`RandomizationCurriculum`]).
     ///
     /// [`RandomizationCurriculum`]: crate::randomization::RandomizationCurriculum
     fn update_randomization_level(&mut self, done: &[usize]) {
@@ -608,7 +606,7 @@ impl VecEnv {
         }
         for &i in done {
             let ep = self.slots[i].finished.as_ref().expect("done");
-            if ep.shortened || ep.standing_start {
+            if ep.shortened {
                 continue;
             }
             self.window.0 += usize::from(ep.succeeded(cfg.task));
