@@ -254,18 +254,26 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
         press_and_wait(&display, "space", || panel_still(&display)),
         "space did not pause the trial"
     );
-    assert!(
-        press_and_wait(&display, "space", || !panel_still(&display)),
-        "space did not resume the trial"
-    );
-    // Select the chest, then pull it sideways and hold it there for 3 s. The viewer times a
-    // double click (250 ms) when it handles the events, once per frame: on a loaded machine a
-    // frame can fall between the two clicks, so a missed selection is tried again.
+    // Select the chest while the trial is paused (simulated time stands still, so a slow
+    // machine spends none of the trial's 20 s on it), resume, then pull the chest sideways and
+    // hold it there for 2 s. The viewer times a double click (250 ms) when it handles the
+    // events, once per frame: on a loaded machine a frame can fall between the two clicks, so
+    // a push that ends nothing is tried again from a new pause and a new selection.
     let mut over = None;
-    for _ in 0..3 {
+    for attempt in 0..3 {
+        if attempt > 0 {
+            assert!(
+                press_and_wait(&display, "space", || panel_still(&display)),
+                "space did not pause the trial again"
+            );
+        }
         xdotool(&display, &["mousemove", "640", "250"]);
         xdotool(&display, &["click", "--repeat", "2", "--delay", "60", "1"]);
         std::thread::sleep(Duration::from_millis(500));
+        assert!(
+            press_and_wait(&display, "space", || !panel_still(&display)),
+            "space did not resume the trial"
+        );
         xdotool(
             &display,
             &["keydown", "ctrl", "keydown", "alt", "mousedown", "1"],
@@ -274,10 +282,10 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
             xdotool(&display, &["mousemove_relative", "--", "15", "0"]);
             std::thread::sleep(Duration::from_millis(50));
         }
-        std::thread::sleep(Duration::from_secs(3));
+        std::thread::sleep(Duration::from_secs(2));
         xdotool(&display, &["mouseup", "1", "keyup", "alt", "keyup", "ctrl"]);
         let t0 = Instant::now();
-        while over.is_none() && t0.elapsed() < Duration::from_secs(6) {
+        while over.is_none() && t0.elapsed() < Duration::from_secs(4) {
             over = rx
                 .recv_timeout(Duration::from_secs(1))
                 .ok()
