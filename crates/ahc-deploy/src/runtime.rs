@@ -9,7 +9,9 @@
 //!   history  = ahc_env::history::History (reset with the first obs, then pushed), [10, 69]
 //!   row [759] = history (oldest first, newest = obs) ++ obs                as the env's rows
 //!   action [20] = PolicySpec::forward_into(row)                           the reference pass
-//!   targets [20] = ahc_sim::pd::decode_action: default_q + action_scale * action   [rad]
+//!   targets [20] = ahc_sim::pd::decode_action: default_q + alpha * action  [rad], alpha =
+//!                  ahc_sim::pd::posture_scale (action_scale, or with sim.upright_action_scale
+//!                  the scale of the pelvis's posture, from gravity)          as the simulator
 //! ```
 //!
 //! Joint vectors are in paper order. The runtime is deterministic and allocates nothing per
@@ -20,7 +22,7 @@ use ahc_env::history::History;
 use ahc_env::obs::{ObsNoise, ObsScales, PROPRIO_DIM, write_proprio};
 use ahc_onnx::{PolicySpec, Scratch};
 use ahc_sim::math::quat_rotate_inverse;
-use ahc_sim::pd::decode_action;
+use ahc_sim::pd::{decode_action, posture_scale};
 use ahc_sim::{NUM_JOINTS, RobotState};
 
 use crate::bundle::Bundle;
@@ -98,6 +100,9 @@ pub struct PolicyRuntime {
     spec: PolicySpec,
     default_q: [f64; NUM_JOINTS],
     action_scale: f64,
+    /// `sim.upright_action_scale` and `sim.upright_band` of training.
+    upright_scale: Option<f64>,
+    upright_band: [f64; 2],
     scales: ObsScales,
     noise: ObsNoise,
     /// What `write_proprio` reads (base angular velocity, gravity, q, qd).
@@ -125,6 +130,8 @@ impl PolicyRuntime {
             spec: bundle.spec.clone(),
             default_q: sc.default_q(),
             action_scale: sc.action_scale,
+            upright_scale: sc.sim.upright_action_scale,
+            upright_band: sc.sim.upright_band,
             scales: sc.obs_scales.clone(),
             noise,
             state: RobotState::new(0),
@@ -204,12 +211,13 @@ impl PolicyRuntime {
         for (last, &a) in self.last_action.iter_mut().zip(&self.action) {
             *last = f64::from(a);
         }
-        decode_action(
-            &self.default_q,
+        let alpha = posture_scale(
             self.action_scale,
-            &self.action,
-            &mut self.targets,
+            self.upright_scale,
+            self.upright_band,
+            -self.state.gravity[2],
         );
+        decode_action(&self.default_q, alpha, &self.action, &mut self.targets);
         self.steps += 1;
         Ok(&self.targets)
     }

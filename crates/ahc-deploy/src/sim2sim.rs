@@ -161,6 +161,8 @@ pub fn sim2sim_eval_configs(
     let mut sim = cfg.sim.clone();
     sim.default_pose = trained.default_pose.clone();
     sim.action_scale = trained.action_scale;
+    sim.upright_action_scale = trained.upright_action_scale;
+    sim.upright_band = trained.upright_band;
     sim.gains = trained.gains.clone();
     sim.foot_friction = cfg.friction;
     let mut randomization = eval_cfg.randomization.clone();

@@ -116,7 +116,9 @@ fn replay(bundle: &Bundle, records: &[Record], decimation: usize, env: usize) ->
     checked
 }
 
-fn check_task(mut cfg: EnvConfig, seed: u64, tag: &str) -> usize {
+/// Checks one task's parity; returns the episode resets and the steps that started with the
+/// pelvis tilted more than 25 degrees (uprightness below 0.9).
+fn check_task(mut cfg: EnvConfig, seed: u64, tag: &str) -> (usize, usize) {
     cfg.obs_noise.enabled = false;
     let spec = random_student(seed);
     let dir = temp_dir(tag);
@@ -143,12 +145,19 @@ fn check_task(mut cfg: EnvConfig, seed: u64, tag: &str) -> usize {
         "only {checked} targets checked against the simulator"
     );
     std::fs::remove_dir_all(&dir).expect("clean up");
-    resets
+    let tilted = records
+        .iter()
+        .flatten()
+        .filter(|r| {
+            -ahc_sim::math::quat_rotate_inverse(&r.raw.base_quat, &[0.0, 0.0, -1.0])[2] < 0.9
+        })
+        .count();
+    (resets, tilted)
 }
 
 #[test]
 fn walk_env_and_runtime_agree_bit_for_bit() {
-    let resets = check_task(EnvConfig::walk(), 7, "parity-walk");
+    let (resets, _) = check_task(EnvConfig::walk(), 7, "parity-walk");
     // A random student falls: the replay crosses episode boundaries.
     assert!(
         resets >= 1,
@@ -166,4 +175,19 @@ fn pd_500hz_env_and_runtime_agree_bit_for_bit() {
     let mut cfg = EnvConfig::walk();
     cfg.sim = ahc_sim::SimConfig::pd_500hz();
     check_task(cfg, 9, "parity-500hz");
+}
+
+/// `sim.upright_action_scale`: the runtime takes the scale of the pelvis's posture from the
+/// IMU's gravity as the simulator does (a random student falls from standing, so its steps
+/// cross the band).
+#[test]
+fn posture_dependent_action_scale_env_and_runtime_agree_bit_for_bit() {
+    let mut cfg = EnvConfig::walk();
+    cfg.sim.action_scale = 1.0;
+    cfg.sim.upright_action_scale = Some(0.25);
+    let (resets, tilted) = check_task(cfg, 10, "parity-upright");
+    assert!(
+        resets >= 1 && tilted >= 10,
+        "{resets} resets, {tilted} tilted steps"
+    );
 }

@@ -159,6 +159,18 @@ pub struct SimConfig {
     /// `action_mode`) [rad per unit action]. The paper gives no value; 0.25 is legged_gym's and
     /// HoST's final one.
     pub action_scale: f64,
+    /// The action scale once the pelvis is upright [rad per unit action]; `None` (the
+    /// default): `action_scale` in every posture. Set, the scale moves linearly from
+    /// `action_scale` at pelvis uprightness `upright_band[0]` and below to this one at
+    /// `upright_band[1]` and above, the uprightness being the cosine of the pelvis tilt
+    /// (`-gravity.z` in the base frame: what the IMU measures and the policy observes). For
+    /// recovery: large actions and noise to rise from the ground, small ones to balance once
+    /// up (docs/results, "balance from a standing start").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upright_action_scale: Option<f64>,
+    /// Pelvis uprightness band [cos of the tilt] over which the action scale moves from
+    /// `action_scale` to `upright_action_scale`.
+    pub upright_band: [f64; 2],
     /// What an action is relative to: the default pose (the paper's convention, every walking
     /// teacher and the student) or the current joint positions (HoST's recovery convention).
     pub action_mode: ActionMode,
@@ -210,6 +222,8 @@ impl Default for SimConfig {
             collisions: Collisions::Full,
             foot_friction: 0.6,
             action_scale: 0.25,
+            upright_action_scale: None,
+            upright_band: [0.5, 0.9],
             action_mode: ActionMode::Default,
             gains: PdGains::default(),
             default_pose: pose.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
@@ -233,26 +247,46 @@ impl SimConfig {
         }
     }
 
+    /// The action scale [rad per unit action] with the base-frame gravity direction
+    /// `gravity` (`(0, 0, -1)` upright): `action_scale`, or with `upright_action_scale` the
+    /// scale of this posture ([`crate::pd::posture_scale`]).
+    pub fn scale_at(&self, gravity: &[f64; 3]) -> f64 {
+        crate::pd::posture_scale(
+            self.action_scale,
+            self.upright_action_scale,
+            self.upright_band,
+            -gravity[2],
+        )
+    }
+
     /// The joint targets `action` asks for in this config's convention, at joint positions `q`
-    /// (`ActionMode`) [rad].
-    pub fn joint_targets(&self, q: &[f64; NUM_JOINTS], action: &[f32]) -> [f64; NUM_JOINTS] {
+    /// (`ActionMode`) and base-frame gravity direction `gravity` (`upright_action_scale`) [rad].
+    pub fn joint_targets(
+        &self,
+        q: &[f64; NUM_JOINTS],
+        gravity: &[f64; 3],
+        action: &[f32],
+    ) -> [f64; NUM_JOINTS] {
         let default_q = self.default_q();
         let mut t = [0.0; NUM_JOINTS];
         let base = self.action_mode.base(&default_q, q);
-        crate::pd::decode_action(base, self.action_scale, action, &mut t);
+        crate::pd::decode_action(base, self.scale_at(gravity), action, &mut t);
         t
     }
 
     /// The action that asks for the joint `targets` in this config's convention at joint
-    /// positions `q`: the inverse of [`SimConfig::joint_targets`].
+    /// positions `q` and gravity direction `gravity`: the inverse of
+    /// [`SimConfig::joint_targets`].
     pub fn action_for(
         &self,
         q: &[f64; NUM_JOINTS],
+        gravity: &[f64; 3],
         targets: &[f64; NUM_JOINTS],
     ) -> [f32; NUM_JOINTS] {
         let default_q = self.default_q();
         let base = self.action_mode.base(&default_q, q);
-        std::array::from_fn(|i| ((targets[i] - base[i]) / self.action_scale) as f32)
+        let alpha = self.scale_at(gravity);
+        std::array::from_fn(|i| ((targets[i] - base[i]) / alpha) as f32)
     }
 
     /// Policy step [s].
@@ -312,6 +346,19 @@ impl SimConfig {
         }
         if !(self.action_scale > 0.0 && self.action_scale.is_finite()) {
             return bad("action_scale", self.action_scale.to_string(), "must be > 0");
+        }
+        if let Some(up) = self.upright_action_scale {
+            if !(up > 0.0 && up.is_finite()) {
+                return bad("upright_action_scale", up.to_string(), "must be > 0");
+            }
+        }
+        let [lo, hi] = self.upright_band;
+        if !(-1.0 <= lo && lo < hi && hi <= 1.0) {
+            return bad(
+                "upright_band",
+                format!("{:?}", self.upright_band),
+                "must be [lo, hi] with -1 <= lo < hi <= 1 (cosines of the pelvis tilt)",
+            );
         }
         for (name, g) in [
             ("hip", self.gains.hip),

@@ -73,6 +73,20 @@ pub fn decode_action(
     }
 }
 
+/// The action scale at pelvis uprightness `u` (cosine of the tilt, `-gravity.z` in the base
+/// frame): `alpha` when `upright` is `None`; else `alpha` up to `band[0]`, `upright` from
+/// `band[1]` and linear between (`SimConfig::upright_action_scale`).
+#[inline]
+pub fn posture_scale(alpha: f64, upright: Option<f64>, band: [f64; 2], u: f64) -> f64 {
+    match upright {
+        None => alpha,
+        Some(up) => {
+            let w = ((u - band[0]) / (band[1] - band[0])).clamp(0.0, 1.0);
+            alpha + (up - alpha) * w
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -60,6 +60,9 @@ pub struct RobotSim {
     /// Passive joint damping in the model [N m s/rad], paper order (0 without implicit damping).
     model_damping: [f64; NUM_JOINTS],
     action_scale: f64,
+    /// `SimConfig::upright_action_scale` and `upright_band`.
+    upright_scale: Option<f64>,
+    upright_band: [f64; 2],
     action_mode: ActionMode,
     decimation: usize,
     limits: crate::config::DivergenceLimits,
@@ -97,6 +100,8 @@ impl RobotSim {
             },
             default_q,
             action_scale: cfg.action_scale,
+            upright_scale: cfg.upright_action_scale,
+            upright_band: cfg.upright_band,
             action_mode: cfg.action_mode,
             decimation: cfg.decimation,
             limits: cfg.divergence.clone(),
@@ -243,7 +248,8 @@ impl RobotSim {
 
     /// Applies `action` (paper order, policy units) for one policy step: `decimation` physics
     /// substeps of PD control toward `q_default + alpha * action` (or `q + alpha * action` in
-    /// `ActionMode::Current`, `q` the joint positions now). On divergence the env is reset
+    /// `ActionMode::Current`, `q` the joint positions now), `alpha` the scale of the posture the
+    /// step starts in (`SimConfig::upright_action_scale`). On divergence the env is reset
     /// to its reset state and the reason returned (also kept in `last_divergence`).
     pub fn step(&mut self, action: &[f32]) -> Option<DivergenceReason> {
         debug_assert_eq!(action.len(), NUM_JOINTS);
@@ -252,12 +258,18 @@ impl RobotSim {
             return self.diverged(DivergenceReason::NonFiniteAction { joint });
         }
         let mut target = [0.0; NUM_JOINTS];
+        let alpha = crate::pd::posture_scale(
+            self.action_scale,
+            self.upright_scale,
+            self.upright_band,
+            -self.state.gravity[2],
+        );
         if self.action_mode == ActionMode::Offset {
-            decode_action(&[0.0; NUM_JOINTS], self.action_scale, action, &mut target);
+            decode_action(&[0.0; NUM_JOINTS], alpha, action, &mut target);
             return self.step_commands(&target, true);
         }
         let base = self.action_mode.base(&self.default_q, &self.state.q);
-        decode_action(base, self.action_scale, action, &mut target);
+        decode_action(base, alpha, action, &mut target);
         self.step_targets(&target)
     }
 

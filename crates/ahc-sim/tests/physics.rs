@@ -171,12 +171,76 @@ fn current_mode_actions_move_the_joints_from_where_they_are() {
     let q: [f64; NUM_JOINTS] = std::array::from_fn(|i| 0.1 * i as f64);
     let a: [f32; NUM_JOINTS] = std::array::from_fn(|i| 0.5 - 0.05 * i as f32);
     for c in [cfg.clone(), SimConfig::default()] {
-        let t = c.joint_targets(&q, &a);
-        let back = c.action_for(&q, &t);
+        let t = c.joint_targets(&q, &UP, &a);
+        let back = c.action_for(&q, &UP, &t);
         assert!(back.iter().zip(&a).all(|(x, y)| (x - y).abs() < 1e-6));
     }
-    let t = cfg.joint_targets(&q, &a);
+    let t = cfg.joint_targets(&q, &UP, &a);
     assert!((t[2] - (0.2 + 0.25 * 0.4)).abs() < 1e-6);
+}
+
+/// Base-frame gravity of an upright pelvis.
+const UP: [f64; 3] = [0.0, 0.0, -1.0];
+
+/// `upright_action_scale`: the same action asks for a quarter of the knee bend when the pelvis
+/// is upright as when it lies on its back, both in the simulator's step and in
+/// `joint_targets` (with its inverse `action_for`), and linearly between inside the band.
+#[test]
+fn the_upright_action_scale_shrinks_actions_once_the_pelvis_is_upright() {
+    let cfg = SimConfig {
+        fixed_base: true,
+        action_scale: 1.0,
+        upright_action_scale: Some(0.25),
+        ..SimConfig::default()
+    };
+    cfg.validate().unwrap();
+    let knee = 3; // left knee (paper order)
+    let mut push = [0.0f32; NUM_JOINTS];
+    push[knee] = 0.4;
+    let g1 = build_g1(&cfg, Ground::Plane).unwrap();
+    let mut sim = RobotSim::new(&g1, &cfg, [0.0; 3]);
+    let q0 = sim.state().q;
+    for _ in 0..50 {
+        assert!(sim.step(&push).is_none());
+    }
+    let qt = sim.state().q_target[knee];
+    assert!(
+        (qt - (cfg.default_q()[knee] + 0.1)).abs() < 1e-6,
+        "{qt} {:?}",
+        sim.state().gravity
+    );
+    let lying = [1.0, 0.0, 0.0]; // gravity along the pelvis x axis: lying on its back
+    let tilted = [0.0, (1.0f64 - 0.7 * 0.7).sqrt(), -0.7]; // uprightness 0.7: mid-band
+    let (t_up, t_lying, t_mid) = (
+        cfg.joint_targets(&q0, &UP, &push),
+        cfg.joint_targets(&q0, &lying, &push),
+        cfg.joint_targets(&q0, &tilted, &push),
+    );
+    assert!((t_up[knee] - (q0[knee] + 0.1)).abs() < 1e-6);
+    assert!((t_lying[knee] - (q0[knee] + 0.4)).abs() < 1e-6);
+    assert!((t_mid[knee] - (q0[knee] + 0.4 * 0.625)).abs() < 1e-6);
+    let back = cfg.action_for(&q0, &tilted, &t_mid);
+    assert!((back[knee] - 0.4).abs() < 1e-6);
+    let bad = SimConfig {
+        upright_band: [0.9, 0.5],
+        ..cfg.clone()
+    };
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("upright_band")
+    );
+    let bad = SimConfig {
+        upright_action_scale: Some(0.0),
+        ..cfg
+    };
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("upright_action_scale")
+    );
 }
 
 /// `ActionMode::Offset` (HoST's convention as its code runs it): the target is re-based on the

@@ -133,7 +133,29 @@ impl TeacherPolicy {
                 }
             ));
         }
-        Ok(own.action_scale / env.action_scale)
+        let r = own.action_scale / env.action_scale;
+        // A posture-dependent scale converts by one factor only when both sides move the same
+        // way over the same band.
+        let same_schedule = match (own.upright_action_scale, env.upright_action_scale) {
+            (None, None) => true,
+            (Some(a), Some(b)) => {
+                own.upright_band == env.upright_band && ((a / b) - r).abs() < 1e-12
+            }
+            _ => false,
+        };
+        if !same_schedule {
+            return Err(format!(
+                "{}: sim.upright_action_scale = {:?} over {:?} here and {:?} over {:?} in the env: \
+                 a posture-dependent action scale converts between policies only when both \
+                 sides share it (up to one factor)",
+                self.run.display(),
+                own.upright_action_scale,
+                own.upright_band,
+                env.upright_action_scale,
+                env.upright_band
+            ));
+        }
+        Ok(r)
     }
 
     /// [`TeacherPolicy::mean`] for an env whose actions are in units of `env_scale` (its
