@@ -10,8 +10,8 @@
 //!   row [759] = history (oldest first, newest = obs) ++ obs                as the env's rows
 //!   action [20] = PolicySpec::forward_into(row)                           the reference pass
 //!   targets [20] = ahc_sim::pd::decode_action: default_q + alpha * action  [rad], alpha =
-//!                  ahc_sim::pd::posture_scale (action_scale, or with sim.upright_action_scale
-//!                  the scale of the pelvis's posture, from gravity)          as the simulator
+//!                  ahc_sim::pd::PostureScale (action_scale, or with sim.upright_action_scale
+//!                  the scale of the posture, from gravity and q)            as the simulator
 //! ```
 //!
 //! Joint vectors are in paper order. The runtime is deterministic and allocates nothing per
@@ -22,7 +22,7 @@ use ahc_env::history::History;
 use ahc_env::obs::{ObsNoise, ObsScales, PROPRIO_DIM, write_proprio};
 use ahc_onnx::{PolicySpec, Scratch};
 use ahc_sim::math::quat_rotate_inverse;
-use ahc_sim::pd::{decode_action, posture_scale};
+use ahc_sim::pd::{PostureScale, decode_action};
 use ahc_sim::{NUM_JOINTS, RobotState};
 
 use crate::bundle::Bundle;
@@ -99,10 +99,9 @@ pub fn write_input_row(history: &[f32], obs: &[f32], row: &mut [f32]) {
 pub struct PolicyRuntime {
     spec: PolicySpec,
     default_q: [f64; NUM_JOINTS],
-    action_scale: f64,
-    /// `sim.upright_action_scale` and `sim.upright_band` of training.
-    upright_scale: Option<f64>,
-    upright_band: [f64; 2],
+    /// The action scale of each posture (training's `sim.action_scale` and
+    /// `sim.upright_action_scale`).
+    scale: PostureScale,
     scales: ObsScales,
     noise: ObsNoise,
     /// What `write_proprio` reads (base angular velocity, gravity, q, qd).
@@ -129,9 +128,10 @@ impl PolicyRuntime {
             scratch: Scratch::new(&bundle.spec),
             spec: bundle.spec.clone(),
             default_q: sc.default_q(),
-            action_scale: sc.action_scale,
-            upright_scale: sc.sim.upright_action_scale,
-            upright_band: sc.sim.upright_band,
+            scale: PostureScale {
+                alpha: sc.action_scale,
+                ..sc.sim.posture_scale()
+            },
             scales: sc.obs_scales.clone(),
             noise,
             state: RobotState::new(0),
@@ -211,12 +211,9 @@ impl PolicyRuntime {
         for (last, &a) in self.last_action.iter_mut().zip(&self.action) {
             *last = f64::from(a);
         }
-        let alpha = posture_scale(
-            self.action_scale,
-            self.upright_scale,
-            self.upright_band,
-            -self.state.gravity[2],
-        );
+        let alpha = self
+            .scale
+            .at(&self.state.q, &self.default_q, &self.state.gravity);
         decode_action(&self.default_q, alpha, &self.action, &mut self.targets);
         self.steps += 1;
         Ok(&self.targets)

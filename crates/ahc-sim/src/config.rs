@@ -159,18 +159,21 @@ pub struct SimConfig {
     /// `action_mode`) [rad per unit action]. The paper gives no value; 0.25 is legged_gym's and
     /// HoST's final one.
     pub action_scale: f64,
-    /// The action scale once the pelvis is upright [rad per unit action]; `None` (the
+    /// The action scale in the standing posture [rad per unit action]; `None` (the
     /// default): `action_scale` in every posture. Set, the scale moves linearly from
-    /// `action_scale` at pelvis uprightness `upright_band[0]` and below to this one at
-    /// `upright_band[1]` and above, the uprightness being the cosine of the pelvis tilt
-    /// (`-gravity.z` in the base frame: what the IMU measures and the policy observes). For
-    /// recovery: large actions and noise to rise from the ground, small ones to balance once
-    /// up (docs/results, "balance from a standing start").
+    /// `action_scale` while down to this one standing ([`crate::pd::PostureScale`]): the
+    /// pelvis upright (`upright_band`, of the cosine of its tilt, what the IMU measures) and
+    /// the legs near the default pose (`upright_leg_band`). For recovery: large actions and
+    /// noise to rise from the ground, small ones to balance once up (docs/results).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub upright_action_scale: Option<f64>,
     /// Pelvis uprightness band [cos of the tilt] over which the action scale moves from
     /// `action_scale` to `upright_action_scale`.
     pub upright_band: [f64; 2],
+    /// RMS deviation of the 12 leg joints from the default pose [rad] over which the action
+    /// scale moves from `upright_action_scale` (at `[0]` and below) back to `action_scale` (at
+    /// `[1]` and above): an upright robot that sits or kneels keeps the large scale.
+    pub upright_leg_band: [f64; 2],
     /// What an action is relative to: the default pose (the paper's convention, every walking
     /// teacher and the student) or the current joint positions (HoST's recovery convention).
     pub action_mode: ActionMode,
@@ -224,6 +227,7 @@ impl Default for SimConfig {
             action_scale: 0.25,
             upright_action_scale: None,
             upright_band: [0.5, 0.9],
+            upright_leg_band: [0.2, 0.5],
             action_mode: ActionMode::Default,
             gains: PdGains::default(),
             default_pose: pose.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
@@ -247,20 +251,18 @@ impl SimConfig {
         }
     }
 
-    /// The action scale [rad per unit action] with the base-frame gravity direction
-    /// `gravity` (`(0, 0, -1)` upright): `action_scale`, or with `upright_action_scale` the
-    /// scale of this posture ([`crate::pd::posture_scale`]).
-    pub fn scale_at(&self, gravity: &[f64; 3]) -> f64 {
-        crate::pd::posture_scale(
-            self.action_scale,
-            self.upright_action_scale,
-            self.upright_band,
-            -gravity[2],
-        )
+    /// The action scale of a posture ([`crate::pd::PostureScale`]).
+    pub fn posture_scale(&self) -> crate::pd::PostureScale {
+        crate::pd::PostureScale {
+            alpha: self.action_scale,
+            upright: self.upright_action_scale,
+            tilt_band: self.upright_band,
+            leg_band: self.upright_leg_band,
+        }
     }
 
     /// The joint targets `action` asks for in this config's convention, at joint positions `q`
-    /// (`ActionMode`) and base-frame gravity direction `gravity` (`upright_action_scale`) [rad].
+    /// (`ActionMode`, `upright_action_scale`) and base-frame gravity direction `gravity` [rad].
     pub fn joint_targets(
         &self,
         q: &[f64; NUM_JOINTS],
@@ -270,7 +272,8 @@ impl SimConfig {
         let default_q = self.default_q();
         let mut t = [0.0; NUM_JOINTS];
         let base = self.action_mode.base(&default_q, q);
-        crate::pd::decode_action(base, self.scale_at(gravity), action, &mut t);
+        let alpha = self.posture_scale().at(q, &default_q, gravity);
+        crate::pd::decode_action(base, alpha, action, &mut t);
         t
     }
 
@@ -285,7 +288,7 @@ impl SimConfig {
     ) -> [f32; NUM_JOINTS] {
         let default_q = self.default_q();
         let base = self.action_mode.base(&default_q, q);
-        let alpha = self.scale_at(gravity);
+        let alpha = self.posture_scale().at(q, &default_q, gravity);
         std::array::from_fn(|i| ((targets[i] - base[i]) / alpha) as f32)
     }
 
@@ -358,6 +361,14 @@ impl SimConfig {
                 "upright_band",
                 format!("{:?}", self.upright_band),
                 "must be [lo, hi] with -1 <= lo < hi <= 1 (cosines of the pelvis tilt)",
+            );
+        }
+        let [lo, hi] = self.upright_leg_band;
+        if !(0.0 <= lo && lo < hi && hi.is_finite()) {
+            return bad(
+                "upright_leg_band",
+                format!("{:?}", self.upright_leg_band),
+                "must be [lo, hi] with 0 <= lo < hi [rad, RMS leg deviation]",
             );
         }
         for (name, g) in [

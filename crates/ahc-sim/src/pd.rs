@@ -73,18 +73,57 @@ pub fn decode_action(
     }
 }
 
-/// The action scale at pelvis uprightness `u` (cosine of the tilt, `-gravity.z` in the base
-/// frame): `alpha` when `upright` is `None`; else `alpha` up to `band[0]`, `upright` from
-/// `band[1]` and linear between (`SimConfig::upright_action_scale`).
-#[inline]
-pub fn posture_scale(alpha: f64, upright: Option<f64>, band: [f64; 2], u: f64) -> f64 {
-    match upright {
-        None => alpha,
-        Some(up) => {
-            let w = ((u - band[0]) / (band[1] - band[0])).clamp(0.0, 1.0);
-            alpha + (up - alpha) * w
+/// The action scale of a posture (`SimConfig::upright_action_scale`): `alpha` while the robot
+/// is down, `upright` in the standing posture, linear between. The standing posture is the
+/// product of two weights, each in [0, 1]: the pelvis's uprightness `u` (cosine of the tilt,
+/// `-gravity.z` in the base frame, what the IMU measures) from 0 at `tilt_band[0]` to 1 at
+/// `tilt_band[1]`, and the legs' closeness to the default pose, 1 at an RMS deviation
+/// ([`leg_deviation`]) of `leg_band[0]` or less, 0 at `leg_band[1]` or more. The legs keep a
+/// robot that sits or kneels upright on the ground at the large scale it needs to rise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PostureScale {
+    /// Scale while down [rad per unit action].
+    pub alpha: f64,
+    /// Scale in the standing posture; `None`: `alpha` in every posture.
+    pub upright: Option<f64>,
+    /// Uprightness band [cos of the tilt].
+    pub tilt_band: [f64; 2],
+    /// Leg deviation band [rad, RMS over the 12 leg joints].
+    pub leg_band: [f64; 2],
+}
+
+impl PostureScale {
+    /// The scale [rad per unit action] at joint positions `q` (paper order), with `default_q`
+    /// the default pose and `gravity` the base-frame gravity direction (`(0, 0, -1)` upright).
+    #[inline]
+    pub fn at(
+        &self,
+        q: &[f64; NUM_JOINTS],
+        default_q: &[f64; NUM_JOINTS],
+        gravity: &[f64; 3],
+    ) -> f64 {
+        let Some(up) = self.upright else {
+            return self.alpha;
+        };
+        let ramp = |x: f64, [lo, hi]: [f64; 2]| ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
+        let w = ramp(-gravity[2], self.tilt_band)
+            * (1.0 - ramp(leg_deviation(q, default_q), self.leg_band));
+        self.alpha + (up - self.alpha) * w
+    }
+}
+
+/// RMS deviation [rad] of the leg joints (hip, knee, ankle: 12 of the 20) of `q` from
+/// `default_q`, both in paper order.
+pub fn leg_deviation(q: &[f64; NUM_JOINTS], default_q: &[f64; NUM_JOINTS]) -> f64 {
+    use crate::robot::{GainGroup, JOINTS};
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (i, j) in JOINTS.iter().enumerate() {
+        if matches!(j.group, GainGroup::Hip | GainGroup::Knee | GainGroup::Ankle) {
+            sum += (q[i] - default_q[i]).powi(2);
+            n += 1;
         }
     }
+    (sum / n as f64).sqrt()
 }
 
 #[cfg(test)]

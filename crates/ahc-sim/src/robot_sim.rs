@@ -59,10 +59,8 @@ pub struct RobotSim {
     default_q: [f64; NUM_JOINTS],
     /// Passive joint damping in the model [N m s/rad], paper order (0 without implicit damping).
     model_damping: [f64; NUM_JOINTS],
-    action_scale: f64,
-    /// `SimConfig::upright_action_scale` and `upright_band`.
-    upright_scale: Option<f64>,
-    upright_band: [f64; 2],
+    /// The action scale of each posture (`SimConfig::posture_scale`).
+    scale: crate::pd::PostureScale,
     action_mode: ActionMode,
     decimation: usize,
     limits: crate::config::DivergenceLimits,
@@ -99,9 +97,7 @@ impl RobotSim {
                 }
             },
             default_q,
-            action_scale: cfg.action_scale,
-            upright_scale: cfg.upright_action_scale,
-            upright_band: cfg.upright_band,
+            scale: cfg.posture_scale(),
             action_mode: cfg.action_mode,
             decimation: cfg.decimation,
             limits: cfg.divergence.clone(),
@@ -171,7 +167,7 @@ impl RobotSim {
             delay_substeps: self.delay_substeps,
             actuated: self.actuated,
             state: self.state.clone(),
-            action_scale: Some(self.action_scale),
+            action_scale: Some(self.scale.alpha),
         }
     }
 
@@ -258,12 +254,9 @@ impl RobotSim {
             return self.diverged(DivergenceReason::NonFiniteAction { joint });
         }
         let mut target = [0.0; NUM_JOINTS];
-        let alpha = crate::pd::posture_scale(
-            self.action_scale,
-            self.upright_scale,
-            self.upright_band,
-            -self.state.gravity[2],
-        );
+        let alpha = self
+            .scale
+            .at(&self.state.q, &self.default_q, &self.state.gravity);
         if self.action_mode == ActionMode::Offset {
             decode_action(&[0.0; NUM_JOINTS], alpha, action, &mut target);
             return self.step_commands(&target, true);
@@ -275,7 +268,7 @@ impl RobotSim {
 
     /// The action scale `alpha` [rad per unit action] of this env.
     pub fn action_scale(&self) -> f64 {
-        self.action_scale
+        self.scale.alpha
     }
 
     /// Sets the action scale `alpha` (HoST's per-env action bound in `ActionMode::Offset`);
@@ -286,7 +279,7 @@ impl RobotSim {
                 "action scale {alpha} must be finite and > 0"
             )));
         }
-        self.action_scale = alpha;
+        self.scale.alpha = alpha;
         Ok(())
     }
 

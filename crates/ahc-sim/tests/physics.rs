@@ -184,7 +184,8 @@ const UP: [f64; 3] = [0.0, 0.0, -1.0];
 
 /// `upright_action_scale`: the same action asks for a quarter of the knee bend when the pelvis
 /// is upright as when it lies on its back, both in the simulator's step and in
-/// `joint_targets` (with its inverse `action_for`), and linearly between inside the band.
+/// `joint_targets` (with its inverse `action_for`), and linearly between inside the band; an
+/// upright pelvis over bent legs (sitting, kneeling) keeps the full scale.
 #[test]
 fn the_upright_action_scale_shrinks_actions_once_the_pelvis_is_upright() {
     let cfg = SimConfig {
@@ -221,6 +222,33 @@ fn the_upright_action_scale_shrinks_actions_once_the_pelvis_is_upright() {
     assert!((t_mid[knee] - (q0[knee] + 0.4 * 0.625)).abs() < 1e-6);
     let back = cfg.action_for(&q0, &tilted, &t_mid);
     assert!((back[knee] - 0.4).abs() < 1e-6);
+    // Legs 0.35 rad (RMS) from the default pose: mid leg band, half way back to the full
+    // scale; a kneel (knees +1.0, hip pitches -0.8: 0.52 rad RMS) is past the band.
+    let d = cfg.default_q();
+    let mut q_mid = d;
+    for (i, j) in ahc_sim::robot::JOINTS.iter().enumerate().take(12) {
+        assert!(!j.name.contains("shoulder") && !j.name.contains("elbow"));
+        q_mid[i] += 0.35;
+    }
+    let mut q_kneel = d;
+    for (i, v) in [(3, 1.0), (9, 1.0), (0, -0.8), (6, -0.8)] {
+        q_kneel[i] += v;
+    }
+    assert!((ahc_sim::pd::leg_deviation(&q_mid, &d) - 0.35).abs() < 1e-12);
+    let t_legs = cfg.joint_targets(&q_mid, &UP, &push);
+    assert!((t_legs[knee] - (d[knee] + 0.4 * 0.625)).abs() < 1e-6);
+    let t_kneel = cfg.joint_targets(&q_kneel, &UP, &push);
+    assert!((t_kneel[knee] - (d[knee] + 0.4)).abs() < 1e-6);
+    let bad = SimConfig {
+        upright_leg_band: [0.5, 0.2],
+        ..cfg.clone()
+    };
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("upright_leg_band")
+    );
     let bad = SimConfig {
         upright_band: [0.9, 0.5],
         ..cfg.clone()

@@ -6,8 +6,11 @@
 //! number of such falls per episode (the rule re-arms when the head is up again), the share
 //! that succeeded by the evaluation's rule (up at the end, never fallen after reaching 1 m),
 //! the mean final head height, and the mean seconds from first reaching 1 m to the first fall
-//! (to the end without one). START `standing` starts every episode standing in the default pose
-//! instead (`recover.standing_start_share = 1`): the balance alone.
+//! (to the end without one). Then, of the episodes that end with the head below 1 m, how many
+//! end with the pelvis upright (uprightness >= 0.9: sitting or kneeling), their mean RMS leg
+//! deviation from the default pose and their mean action scale (`sim.upright_action_scale`).
+//! START `standing` starts every episode standing in the default pose instead
+//! (`recover.standing_start_share = 1`): the balance alone.
 //!
 //! ```sh
 //! cargo run --release -p ahc-train --example recover_probe -- RUN [ENVS=64] [FACTORS=0,0.5,1] [START=fallen]
@@ -105,6 +108,24 @@ fn main() -> Result<(), String> {
             share(success),
             head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64,
             up_steps.iter().sum::<usize>() as f64 * cfg.sim.policy_dt() / envs as f64
+        );
+        let (posture, d) = (cfg.sim.posture_scale(), cfg.sim.default_q());
+        let down_upright: Vec<(f64, f64)> = (0..envs)
+            .filter(|&i| head[i] < 1.0)
+            .map(|i| env.slots()[i].sim.state())
+            .filter(|st| -st.gravity[2] >= 0.9)
+            .map(|st| {
+                let legs = ahc_sim::pd::leg_deviation(&st.q, &d);
+                (legs, posture.at(&st.q, &d, &st.gravity))
+            })
+            .collect();
+        let n = down_upright.len().max(1) as f64;
+        println!(
+            "        down at the end with the pelvis upright: {} of {envs}, leg deviation {:.2} rad, \
+             action scale {:.3}",
+            down_upright.len(),
+            down_upright.iter().map(|p| p.0).sum::<f64>() / n,
+            down_upright.iter().map(|p| p.1).sum::<f64>() / n
         );
     }
     Ok(())

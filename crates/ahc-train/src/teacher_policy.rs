@@ -139,7 +139,9 @@ impl TeacherPolicy {
         let same_schedule = match (own.upright_action_scale, env.upright_action_scale) {
             (None, None) => true,
             (Some(a), Some(b)) => {
-                own.upright_band == env.upright_band && ((a / b) - r).abs() < 1e-12
+                own.upright_band == env.upright_band
+                    && own.upright_leg_band == env.upright_leg_band
+                    && ((a / b) - r).abs() < 1e-12
             }
             _ => false,
         };
