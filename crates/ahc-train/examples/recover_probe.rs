@@ -7,8 +7,9 @@
 //! that succeeded by the evaluation's rule (up at the end, never fallen after reaching 1 m),
 //! the mean final head height, and the mean seconds from first reaching 1 m to the first fall
 //! (to the end without one). Then, of the episodes that end with the head below 1 m, how many
-//! end with the pelvis upright (uprightness >= 0.9: sitting or kneeling), their mean RMS leg
-//! deviation from the default pose and their mean action scale (`sim.upright_action_scale`).
+//! end with the pelvis upright (uprightness >= 0.9: sitting or kneeling), and their mean
+//! uprightness, RMS leg deviation from the default pose and action scale
+//! (`sim.upright_action_scale`).
 //! START `standing` starts every episode standing in the default pose instead
 //! (`recover.standing_start_share = 1`): the balance alone.
 //!
@@ -110,22 +111,24 @@ fn main() -> Result<(), String> {
             up_steps.iter().sum::<usize>() as f64 * cfg.sim.policy_dt() / envs as f64
         );
         let (posture, d) = (cfg.sim.posture_scale(), cfg.sim.default_q());
-        let down_upright: Vec<(f64, f64)> = (0..envs)
+        // Of the episodes down at the end: (uprightness, leg deviation, action scale).
+        let down: Vec<[f64; 3]> = (0..envs)
             .filter(|&i| head[i] < 1.0)
             .map(|i| env.slots()[i].sim.state())
-            .filter(|st| -st.gravity[2] >= 0.9)
             .map(|st| {
                 let legs = ahc_sim::pd::leg_deviation(&st.q, &d);
-                (legs, posture.at(&st.q, &d, &st.gravity))
+                [-st.gravity[2], legs, posture.at(&st.q, &d, &st.gravity)]
             })
             .collect();
-        let n = down_upright.len().max(1) as f64;
+        let mean = |k: usize| down.iter().map(|p| p[k]).sum::<f64>() / down.len().max(1) as f64;
         println!(
-            "        down at the end with the pelvis upright: {} of {envs}, leg deviation {:.2} rad, \
-             action scale {:.3}",
-            down_upright.len(),
-            down_upright.iter().map(|p| p.0).sum::<f64>() / n,
-            down_upright.iter().map(|p| p.1).sum::<f64>() / n
+            "        down at the end: {} of {envs}, {} with the pelvis upright (>= 0.9); mean \
+             uprightness {:.2}, leg deviation {:.2} rad, action scale {:.3}",
+            down.len(),
+            down.iter().filter(|p| p[0] >= 0.9).count(),
+            mean(0),
+            mean(1),
+            mean(2)
         );
     }
     Ok(())
