@@ -239,35 +239,30 @@ fn the_upright_action_scale_shrinks_actions_once_the_pelvis_is_upright() {
     assert!((t_legs[knee] - (d[knee] + 0.4 * 0.625)).abs() < 1e-6);
     let t_kneel = cfg.joint_targets(&q_kneel, &UP, &push);
     assert!((t_kneel[knee] - (d[knee] + 0.4)).abs() < 1e-6);
-    let bad = SimConfig {
-        upright_leg_band: [0.5, 0.2],
-        ..cfg.clone()
+    let rejects = |bad: SimConfig, field: &str| {
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains(field), "{e}");
     };
-    assert!(
-        bad.validate()
-            .unwrap_err()
-            .to_string()
-            .contains("upright_leg_band")
+    rejects(
+        SimConfig {
+            upright_leg_band: [0.5, 0.2],
+            ..cfg.clone()
+        },
+        "upright_leg_band",
     );
-    let bad = SimConfig {
-        upright_band: [0.9, 0.5],
-        ..cfg.clone()
-    };
-    assert!(
-        bad.validate()
-            .unwrap_err()
-            .to_string()
-            .contains("upright_band")
+    rejects(
+        SimConfig {
+            upright_band: [0.9, 0.5],
+            ..cfg.clone()
+        },
+        "upright_band",
     );
-    let bad = SimConfig {
-        upright_action_scale: Some(0.0),
-        ..cfg
-    };
-    assert!(
-        bad.validate()
-            .unwrap_err()
-            .to_string()
-            .contains("upright_action_scale")
+    rejects(
+        SimConfig {
+            upright_action_scale: Some(0.0),
+            ..cfg
+        },
+        "upright_action_scale",
     );
 }
 
