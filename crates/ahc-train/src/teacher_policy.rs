@@ -147,14 +147,17 @@ impl TeacherPolicy {
         };
         if !same_schedule {
             return Err(format!(
-                "{}: sim.upright_action_scale = {:?} over {:?} here and {:?} over {:?} in the env: \
-                 a posture-dependent action scale converts between policies only when both \
-                 sides share it (up to one factor)",
+                "{}: sim.upright_action_scale = {:?} over upright_band {:?} and upright_leg_band \
+                 {:?} here, {:?} over {:?} and {:?} in the env: a posture-dependent action \
+                 scale converts between policies only when both sides share it (up to one \
+                 factor)",
                 self.run.display(),
                 own.upright_action_scale,
                 own.upright_band,
+                own.upright_leg_band,
                 env.upright_action_scale,
-                env.upright_band
+                env.upright_band,
+                env.upright_leg_band
             ));
         }
         Ok(r)
