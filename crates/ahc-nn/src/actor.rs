@@ -16,6 +16,13 @@ use burn::prelude::*;
 use crate::config::NetConfig;
 use crate::mlp::Mlp;
 
+/// `f(t)` as a new leaf of the autodiff graph that requires its gradient as the parameter `t`
+/// did (a computed value would send its gradient back to the old parameter).
+fn remapped<const D: usize>(t: Tensor<D>, f: impl FnOnce(Tensor<D>) -> Tensor<D>) -> Tensor<D> {
+    let require_grad = t.is_require_grad();
+    f(t).detach().set_require_grad(require_grad)
+}
+
 /// The teacher policy of the paper.
 #[derive(Module, Debug)]
 pub struct TeacherActor {
@@ -88,5 +95,29 @@ impl TeacherActor {
     /// `exp(log_std)`, `[A]`.
     pub fn std(&self) -> Tensor<1> {
         self.log_std.val().exp()
+    }
+
+    /// The same policy in action units `k` times smaller: the mean (the output layer's weights
+    /// and bias) and the std are multiplied by `k > 0`. The inputs that carry the last action
+    /// grow by `k` as well; the caller rescales their normalizer
+    /// ([`crate::RunningNorm::scale_features`]).
+    pub fn scale_actions(self, k: f32) -> Self {
+        assert!(
+            k > 0.0 && k.is_finite(),
+            "TeacherActor::scale_actions: factor {k}"
+        );
+        let mut actor = self.actor;
+        let out = actor.layers.pop().expect("an MLP has an output layer");
+        actor.layers.push(burn::nn::Linear {
+            weight: out.weight.map(|w| remapped(w, |w| w.mul_scalar(k))),
+            bias: out
+                .bias
+                .map(|b| b.map(|b| remapped(b, |b| b.mul_scalar(k)))),
+        });
+        Self {
+            actor,
+            log_std: self.log_std.map(|l| remapped(l, |l| l.add_scalar(k.ln()))),
+            ..self
+        }
     }
 }

@@ -131,6 +131,22 @@ impl RunningNorm {
         }
     }
 
+    /// Features `idx` of the inputs made `k` times larger (`k > 0`), normalized exactly as
+    /// before: their mean times `k`, their std `s` set so that `s' + epsilon = k (s +
+    /// epsilon)` (floored at 0 when `k < 1` would make it negative, the only inexact case).
+    pub fn scale_features(&mut self, idx: impl IntoIterator<Item = usize>, k: f64) {
+        assert!(
+            k > 0.0 && k.is_finite(),
+            "RunningNorm::scale_features: factor {k}"
+        );
+        let eps = f64::from(self.epsilon);
+        for i in idx {
+            self.mean[i] *= k;
+            let s = (k * (self.var[i].sqrt() + eps) - eps).max(0.0);
+            self.var[i] = s * s;
+        }
+    }
+
     /// Statistics as `[count, mean_0 .. mean_{d-1}, var_0 .. var_{d-1}]` (`1 + 2 dim` values).
     pub fn to_vec(&self) -> Vec<f64> {
         let mut v = Vec::with_capacity(1 + 2 * self.dim);

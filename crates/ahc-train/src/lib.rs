@@ -32,6 +32,7 @@ pub mod teacher_ac;
 pub mod teacher_policy;
 pub mod teacher_run;
 pub mod tensors;
+pub mod warm_start;
 
 /// The seed of one network's initial weights (`"teacher"`, `"student"`, `"discriminator"`),
 /// derived from the run's seed through its own named stream: the same run seed gives the same

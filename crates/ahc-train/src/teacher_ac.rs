@@ -142,6 +142,16 @@ impl TeacherAc {
         vals(self.model().actor.std())
     }
 
+    /// Mean actions `[N, A]` for raw actor rows `[N, history_dim + actor_in]` (normalized
+    /// here with the statistics in use).
+    pub fn mean(&self, actor_obs: &[f32]) -> Vec<f32> {
+        let n = actor_obs.len() / (self.history_dim + self.actor_in);
+        let mut x = actor_obs.to_vec();
+        self.actor_norm.normalize(&mut x);
+        let m = self.model().valid();
+        vals(self.actor_forward(&m, &x, n, &ahc_nn::device()))
+    }
+
     fn actor_forward(
         &self,
         m: &TeacherModel,

@@ -47,6 +47,11 @@ pub struct TrainConfig {
     /// same value gives the same run anywhere; another value changes it by float rounding.
     #[serde(default = "default_update_shards")]
     pub update_shards: usize,
+    /// A teacher run of the same task and network sizes whose newest checkpoint's actor,
+    /// critics and normalizers a new run starts from, its actions converted to this run's
+    /// upright action scale (`warm_start`); unset: fresh weights. Ignored on resume.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub init_from: Option<PathBuf>,
     pub env: EnvConfig,
     pub ppo: PpoConfig,
     pub net: NetConfig,
@@ -93,6 +98,7 @@ impl TrainConfig {
                 keep_checkpoints: 5,
                 threads: 0,
                 update_shards: default_update_shards(),
+                init_from: None,
                 env,
                 ppo,
                 net: NetConfig::paper(),
@@ -153,6 +159,7 @@ impl TrainConfig {
                     keep_checkpoints: 3,
                     threads: 0,
                     update_shards: default_update_shards(),
+                    init_from: None,
                     env,
                     ppo,
                     net,
@@ -279,6 +286,9 @@ pub fn train_until(
     ac.update_shards = cfg.update_shards;
     let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
     let mut learning_rate = None;
+    if let (0, Some(from)) = (start, &cfg.init_from) {
+        eprintln!("{}", crate::warm_start::warm_start(&mut ac, &cfg, from)?);
+    }
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_checkpoint(&mut ac, &mut env.amp, &dir)?;

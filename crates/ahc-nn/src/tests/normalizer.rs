@@ -56,3 +56,29 @@ fn vec_round_trip_and_length_error() {
 fn ragged_batch_panics() {
     RunningNorm::new(3).update(&[1.0, 2.0]);
 }
+
+#[test]
+fn scaled_features_normalize_as_before() {
+    let mut n = RunningNorm::new(3);
+    n.update(&[1.0, 2.0, 3.0, -1.0, 0.5, 7.0, 0.2, -0.4, 5.0]);
+    let x = [0.7f32, -0.3, 4.0];
+    let mut before = x;
+    n.normalize(&mut before);
+    // Features 1 and 2 come 3.5 times larger, feature 0 as it was.
+    let mut m = n.clone();
+    m.scale_features([1, 2], 3.5);
+    let mut after = [x[0], x[1] * 3.5, x[2] * 3.5];
+    m.normalize(&mut after);
+    for (a, b) in after.iter().zip(&before) {
+        assert!((a - b).abs() < 1e-5, "{after:?} vs {before:?}");
+    }
+    assert_eq!(m.mean[0], n.mean[0]);
+    assert_eq!(m.var[0], n.var[0]);
+    assert!((m.mean[2] - 3.5 * n.mean[2]).abs() < 1e-12);
+    // Shrinking a feature whose std is below epsilon cannot be exact: the std floors at 0.
+    let mut c = RunningNorm::new(1);
+    c.update(&[1.0, 1.0]);
+    c.scale_features([0], 0.5);
+    assert_eq!(c.var[0], 0.0);
+    assert_eq!(c.mean[0], 0.5);
+}

@@ -129,3 +129,18 @@ fn device_names() {
             .contains("cuda")
     );
 }
+
+#[test]
+fn scaled_actions_multiply_the_mean_and_the_std() {
+    let dev = crate::device();
+    let cfg = NetConfig::cpu();
+    let teacher = TeacherActor::new(&cfg, HIST, OBS + PRIV, A, &dev);
+    let (h, o) = (input(HIST, 1, &dev), input(OBS + PRIV, 2, &dev));
+    let mean = vals(teacher.forward(h.clone(), o.clone()));
+    let std = vals(teacher.std());
+    let scaled = teacher.scale_actions(2.5);
+    let want: Vec<f32> = mean.iter().map(|m| m * 2.5).collect();
+    assert_close(&vals(scaled.forward(h, o)), &want, 1e-5, "mean x 2.5");
+    let want: Vec<f32> = std.iter().map(|s| s * 2.5).collect();
+    assert_close(&vals(scaled.std()), &want, 1e-5, "std x 2.5");
+}

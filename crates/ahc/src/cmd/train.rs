@@ -37,11 +37,17 @@ pub struct Args {
     /// as an absolute path). amp.clip_prefix still selects clips by file stem ("" takes all).
     #[arg(long, value_name = "DIR")]
     motions: Option<PathBuf>,
+    /// Start from the weights of another teacher run of the same task and network sizes (its
+    /// newest checkpoint's actor, critics and normalizers; fresh Adam, curricula and
+    /// iteration count), its actions converted to this run's upright action scale: sets
+    /// init_from (stored as an absolute path).
+    #[arg(long, value_name = "RUN")]
+    init_from: Option<PathBuf>,
     /// Run directory (default runs/<task>-<unix time>).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Continue the run in this directory from its newest checkpoint (with its own config).
-    #[arg(long, conflicts_with_all = ["config", "out", "motions"])]
+    #[arg(long, conflicts_with_all = ["config", "out", "motions", "init_from"])]
     resume: Option<PathBuf>,
 }
 
@@ -76,6 +82,11 @@ pub fn run(a: Args) -> Result<()> {
             std::fs::canonicalize(dir).map_err(|e| anyhow!("--motions {}: {e}", dir.display()))?;
         cfg.amp.enabled = true;
         cfg.amp.motions = Some(abs);
+    }
+    if let Some(dir) = &a.init_from {
+        let abs = std::fs::canonicalize(dir)
+            .map_err(|e| anyhow!("--init-from {}: {e}", dir.display()))?;
+        cfg.init_from = Some(abs);
     }
     let out = a.out.unwrap_or_else(|| {
         let t = std::time::SystemTime::now()
