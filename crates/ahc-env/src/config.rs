@@ -181,6 +181,15 @@ pub enum ForceRule {
     Recovered,
 }
 
+/// The deepest crouch of a standing start (`recover.standing_start_crouch` = 1), per leg: hip
+/// pitch, knee and ankle pitch [rad]. Their sum is 0 as in the default pose, so the pelvis
+/// stays upright over flat feet; the ankle sits at its range's end (-0.87 rad).
+pub const CROUCH_POSE: [(&str, f64); 3] = [
+    ("hip_pitch_joint", -1.0),
+    ("knee_joint", 1.87),
+    ("ankle_pitch_joint", -0.87),
+];
+
 /// Settings of the recovery task (HoST's set-up).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -207,6 +216,14 @@ pub struct RecoverConfig {
     /// randomization level) and of the recovery statistics, which describe fallen starts only;
     /// `episode/standing_start_kept_share` reports them. Never used by the evaluation scene.
     pub standing_start_share: f64,
+    /// How deep a standing start may crouch, in [0, 1] (0 by default: the default pose). Each
+    /// standing start draws a depth `u` uniformly in [0, this] and blends the legs' hip pitch,
+    /// knee and ankle pitch from the default pose by `u` toward [`CROUCH_POSE`] (a deep squat
+    /// with the feet flat and the pelvis upright), the base lowered so the feet stay where they
+    /// stand: starts along the way up, so that rising the last part of the way slowly is
+    /// trained beside balance (a reverse curriculum of start states).
+    #[serde(default)]
+    pub standing_start_crouch: f64,
     /// Termination: any joint faster than this [rad/s] (HoST: 300).
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
@@ -242,6 +259,7 @@ impl Default for RecoverConfig {
             spawn_height: 0.5,
             prone_share: 0.5,
             standing_start_share: 0.0,
+            standing_start_crouch: 0.0,
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
             terminate_fall_after_standing: false,
@@ -439,6 +457,13 @@ impl EnvConfig {
             return Err(EnvError::config(
                 "recover.prone_share",
                 r.prone_share,
+                "must be in [0, 1]",
+            ));
+        }
+        if !(0.0..=1.0).contains(&r.standing_start_crouch) {
+            return Err(EnvError::config(
+                "recover.standing_start_crouch",
+                r.standing_start_crouch,
                 "must be in [0, 1]",
             ));
         }

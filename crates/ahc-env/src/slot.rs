@@ -10,7 +10,7 @@ use ahc_sim::{G1Model, NUM_JOINTS, ResetState, RobotSim, physics};
 use ahc_terrain::Terrain;
 use rand::Rng;
 
-use crate::config::{EnvConfig, SceneKind, TaskKind};
+use crate::config::{CROUCH_POSE, EnvConfig, SceneKind, TaskKind};
 use crate::context::{FeetState, RobotInfo, StepContext};
 use crate::eval_scene::EvalSceneConfig;
 use crate::history::History;
@@ -309,6 +309,33 @@ impl Slot {
         self.standing_start
     }
 
+    /// Recover: a standing start `s` crouched by a depth drawn in `[0,
+    /// recover.standing_start_crouch]` toward [`CROUCH_POSE`], the base lowered by as much as
+    /// the crouch lifts the feet (both poses' feet measured with one forward pass each). Draws
+    /// from the env's stream only when the depth's bound is above 0.
+    fn crouch(&mut self, sh: &Shared, s: &mut ResetState) {
+        let max = sh.cfg.recover.standing_start_crouch;
+        if sh.cfg.task != TaskKind::Recover || max <= 0.0 {
+            return;
+        }
+        let u = self.rng.random::<f64>() * max;
+        let lowest = |sim: &mut RobotSim, s: &ResetState| {
+            sim.reset(s);
+            let f = sim.state().feet_pos;
+            f[0][2].min(f[1][2])
+        };
+        let before = lowest(&mut self.sim, s);
+        for (joint, target) in CROUCH_POSE {
+            for side in ["left", "right"] {
+                let i = ahc_sim::robot::joint_index(&format!("{side}_{joint}"))
+                    .expect("CROUCH_POSE names G1 joints");
+                s.q[i] += u * (target - s.q[i]);
+            }
+        }
+        let after = lowest(&mut self.sim, s);
+        s.base_pos[2] -= after - before;
+    }
+
     /// Policy steps of a full episode of the configured task.
     fn full_budget(cfg: &EnvConfig) -> usize {
         (cfg.episode_length() / cfg.sim.policy_dt() - 1e-9).ceil() as usize
@@ -363,6 +390,7 @@ impl Slot {
             let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
             s.base_pos[2] = ground + cfg.sim.standing_height;
             s.base_quat = yaw_q;
+            self.crouch(sh, &mut s);
             s
         } else {
             // Supine: pitched -90 deg about y (chest up); prone: +90 deg (HoST's starts).

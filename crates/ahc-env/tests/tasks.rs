@@ -599,3 +599,46 @@ fn standing_starts_are_actuated_unassisted_and_kept_out_of_the_recovery_statisti
     let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
     assert!(err.contains("recover.standing_start_share"), "{err}");
 }
+
+#[test]
+fn crouched_standing_starts_keep_the_feet_on_the_ground_and_the_pelvis_upright() {
+    // `recover.standing_start_crouch`: standing starts crouch by a depth drawn in [0, max]
+    // toward `CROUCH_POSE`, the base lowered so the feet stand where a default start's do.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.standing_start_share = 1.0;
+    let n = 16;
+    let plain = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+    cfg.recover.standing_start_crouch = 1.0;
+    let env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+    let knee = ahc_sim::robot::joint_index("left_knee_joint").unwrap();
+    let default_knee = plain.slots()[0].sim.state().q[knee];
+    let feet_z = |s: &ahc_sim::RobotState| s.feet_pos[0][2].min(s.feet_pos[1][2]);
+    let ground = feet_z(plain.slots()[0].sim.state());
+    let (mut deep, mut lowest_base) = (0, f64::INFINITY);
+    for s in env.slots() {
+        let st = s.sim.state();
+        assert!(
+            (default_knee - 1e-9..=1.87 + 1e-9).contains(&st.q[knee]),
+            "knee {} between the default pose and the crouch",
+            st.q[knee]
+        );
+        assert!(
+            (feet_z(st) - ground).abs() < 2e-3,
+            "feet at {} where a default start's are at {ground}",
+            feet_z(st)
+        );
+        assert!(-st.gravity[2] > 0.99, "pelvis upright: {:?}", st.gravity);
+        deep += usize::from(st.q[knee] > 1.4);
+        lowest_base = lowest_base.min(st.base_pos[2]);
+    }
+    assert!(deep >= 2, "some starts crouch deep: {deep} of {n}");
+    let stand = plain.slots()[0].sim.state().base_pos[2];
+    assert!(
+        lowest_base < stand - 0.15,
+        "a deep crouch sits lower: {lowest_base} against {stand} m"
+    );
+    cfg.recover.standing_start_crouch = -0.1;
+    let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.standing_start_crouch"), "{err}");
+}

@@ -12,9 +12,13 @@
 //! (`sim.upright_action_scale`).
 //! START `standing` starts every episode standing in the default pose instead
 //! (`recover.standing_start_share = 1`): the balance alone.
+//! BALANCE, a second teacher run, hands each env over to it while the robot stands (pelvis
+//! uprightness >= 0.9 and RMS leg deviation from the default pose <= LEGS rad) and back to
+//! RUN once the uprightness drops below 0.7 or the base below 0.5 m: a two-behaviour switch
+//! (its mean converted into RUN's action units; both draw noise of their own std x factor).
 //!
 //! ```sh
-//! cargo run --release -p ahc-train --example recover_probe -- RUN [ENVS=64] [FACTORS=0,0.5,1] [START=fallen]
+//! cargo run --release -p ahc-train --example recover_probe -- RUN [ENVS=64] [FACTORS=0,0.5,1] [START=fallen] [BALANCE] [LEGS=0.3]
 //! ```
 
 use std::path::PathBuf;
@@ -46,6 +50,14 @@ fn main() -> Result<(), String> {
         other => return Err(format!("START: {other} (fallen or standing)")),
     };
     let policy = TeacherPolicy::load(&run)?;
+    let balance = args
+        .get(4)
+        .map(|b| TeacherPolicy::load(b.as_ref()))
+        .transpose()?;
+    let legs_max: f64 = args
+        .get(5)
+        .map_or(Ok(0.3), |s| s.parse())
+        .map_err(|e| format!("LEGS: {e}"))?;
     let mut cfg = policy.cfg.env.clone();
     cfg.recover.standing_start_share = if standing { 1.0 } else { 0.0 };
     cfg.random_initial_episode_length = false;
@@ -53,6 +65,21 @@ fn main() -> Result<(), String> {
     cfg.recover.force_curriculum.enabled = false;
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
     let std: Vec<f32> = policy.log_std().iter().map(|v| v.exp()).collect();
+    let balance_std: Vec<f32> = match &balance {
+        Some(b) => b
+            .log_std_for_env(&cfg.sim)?
+            .iter()
+            .map(|v| v.exp())
+            .collect(),
+        None => Vec::new(),
+    };
+    if let Some(b) = &balance {
+        println!(
+            "switching to {} (iteration {}) while standing",
+            b.run.display(),
+            b.iteration
+        );
+    }
     println!(
         "{} (iteration {}): {envs} envs x {} s from {} starts, no lift, no randomization",
         run.display(),
@@ -72,14 +99,40 @@ fn main() -> Result<(), String> {
         let (mut up, mut falls) = (vec![false; envs], vec![0usize; envs]);
         // Steps from first reaching 1 m to the first fall (counted while `up_steps` runs).
         let (mut up_steps, mut first_fall) = (vec![0usize; envs], vec![false; envs]);
+        // Which envs the balance teacher drives, and how often it took over.
+        let (mut balancing, mut handovers) = (vec![false; envs], 0usize);
+        let d = cfg.sim.default_q();
+        let a_dim = std.len();
         for _ in 0..steps - 1 {
             write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
             let mut a = policy.mean(&rows);
+            if let Some(b) = &balance {
+                let base = env.base_heights();
+                for (i, on) in balancing.iter_mut().enumerate() {
+                    let st = env.slots()[i].sim.state();
+                    let upright = -st.gravity[2];
+                    if !*on && upright >= 0.9 && ahc_sim::pd::leg_deviation(&st.q, &d) <= legs_max {
+                        *on = true;
+                        handovers += 1;
+                    } else if *on && (upright < 0.7 || base[i] < 0.5) {
+                        *on = false;
+                    }
+                }
+                let m = b.mean_for_env(&rows, &cfg.sim)?;
+                for i in (0..envs).filter(|&i| balancing[i]) {
+                    a[i * a_dim..(i + 1) * a_dim].copy_from_slice(&m[i * a_dim..(i + 1) * a_dim]);
+                }
+            }
             for (k, v) in a.iter_mut().enumerate() {
                 // Box-Muller: one standard normal per action.
                 let (u1, u2): (f32, f32) = (rng.random::<f32>().max(1e-12), rng.random());
                 let z = (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos();
-                *v += f * std[k % std.len()] * z;
+                let s = if balancing[k / a_dim] {
+                    &balance_std
+                } else {
+                    &std
+                };
+                *v += f * s[k % a_dim] * z;
             }
             env.step(&a).map_err(|e| e.to_string())?;
             let (base, head) = (env.base_heights(), env.head_heights());
@@ -110,7 +163,13 @@ fn main() -> Result<(), String> {
             head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64,
             up_steps.iter().sum::<usize>() as f64 * cfg.sim.policy_dt() / envs as f64
         );
-        let (posture, d) = (cfg.sim.posture_scale(), cfg.sim.default_q());
+        if balance.is_some() {
+            println!(
+                "        balance teacher: {handovers} handovers, driving {} of {envs} at the end",
+                balancing.iter().filter(|b| **b).count()
+            );
+        }
+        let posture = cfg.sim.posture_scale();
         // Of the episodes down at the end: (uprightness, leg deviation, action scale).
         let down: Vec<[f64; 3]> = (0..envs)
             .filter(|&i| head[i] < 1.0)
