@@ -11,7 +11,8 @@
 //! uprightness, RMS leg deviation from the default pose and action scale
 //! (`sim.upright_action_scale`).
 //! START `standing` starts every episode standing in the default pose instead
-//! (`recover.standing_start_share = 1`): the balance alone.
+//! (`recover.standing_start_share = 1`): the balance alone; `crouch` starts them crouched by
+//! a depth drawn in [0, 1] toward the deep squat (`recover.standing_start_crouch = 1`).
 //! BALANCE, a second teacher run, hands each env over to it while the robot stands (pelvis
 //! uprightness >= 0.9 and RMS leg deviation from the default pose <= LEGS rad) and back to
 //! RUN once the uprightness drops below 0.7 or the base below 0.5 m: a two-behaviour switch
@@ -44,10 +45,11 @@ fn main() -> Result<(), String> {
         .split(',')
         .map(|s| s.parse().map_err(|e| format!("FACTORS ({s}): {e}")))
         .collect::<Result<_, String>>()?;
-    let standing = match args.get(3).map_or("fallen", String::as_str) {
-        "fallen" => false,
-        "standing" => true,
-        other => return Err(format!("START: {other} (fallen or standing)")),
+    let (standing, crouch) = match args.get(3).map_or("fallen", String::as_str) {
+        "fallen" => (false, 0.0),
+        "standing" => (true, 0.0),
+        "crouch" => (true, 1.0),
+        other => return Err(format!("START: {other} (fallen, standing or crouch)")),
     };
     let policy = TeacherPolicy::load(&run)?;
     let balance = args
@@ -60,6 +62,7 @@ fn main() -> Result<(), String> {
         .map_err(|e| format!("LEGS: {e}"))?;
     let mut cfg = policy.cfg.env.clone();
     cfg.recover.standing_start_share = if standing { 1.0 } else { 0.0 };
+    cfg.recover.standing_start_crouch = crouch;
     cfg.random_initial_episode_length = false;
     cfg.randomization.set_all(false);
     cfg.recover.force_curriculum.enabled = false;
@@ -85,7 +88,11 @@ fn main() -> Result<(), String> {
         run.display(),
         policy.iteration,
         cfg.recover.episode_length,
-        if standing { "standing" } else { "fallen" }
+        match (standing, crouch > 0.0) {
+            (true, true) => "crouched",
+            (true, false) => "standing",
+            (false, _) => "fallen",
+        }
     );
     println!(
         "{:>7} {:>10} {:>10} {:>11} {:>6} {:>8} {:>11} {:>6}",
