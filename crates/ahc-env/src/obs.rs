@@ -32,6 +32,14 @@ pub const PROPRIO_LAYOUT: [(&str, usize); 6] = [
     ("joint_vel", 20),
     ("last_action", 20),
 ];
+/// Indices of the last action (`PROPRIO_LAYOUT`'s `last_action`) in a row that starts with
+/// `blocks` proprioceptive observations (a teacher's actor row: the history and the current
+/// observation, `history_len + 1`; a critic row: 1), whatever follows them.
+pub fn last_action_slots(blocks: usize) -> impl Iterator<Item = usize> {
+    let at = PROPRIO_DIM - NUM_JOINTS;
+    (0..blocks).flat_map(move |b| b * PROPRIO_DIM + at..(b + 1) * PROPRIO_DIM)
+}
+
 /// The named slices of the privileged observation.
 pub const PRIVILEGED_LAYOUT: [(&str, usize); 8] = [
     ("friction", 1),

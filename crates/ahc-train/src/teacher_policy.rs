@@ -177,15 +177,11 @@ impl TeacherPolicy {
         if (r - 1.0).abs() < 1e-12 {
             return Ok(self.mean(actor_obs));
         }
-        let (w, d) = (self.input_dim(), ahc_env::obs::PROPRIO_DIM);
-        let blocks = self.history_dim / d + 1;
-        let last = ahc_env::obs::PROPRIO_DIM - ahc_sim::NUM_JOINTS;
+        let blocks = self.history_dim / ahc_env::obs::PROPRIO_DIM + 1;
         let mut x = actor_obs.to_vec();
-        for row in x.chunks_mut(w) {
-            for b in 0..blocks {
-                for v in &mut row[b * d + last..(b + 1) * d] {
-                    *v /= r as f32;
-                }
+        for row in x.chunks_mut(self.input_dim()) {
+            for i in ahc_env::obs::last_action_slots(blocks) {
+                row[i] /= r as f32;
             }
         }
         let mut m = self.mean(&x);

@@ -10,9 +10,9 @@
 //! posture keeps its joint targets**: with `u` the scale an upright robot acts with
 //! (`sim.upright_action_scale`, else `sim.action_scale`), the factor is `k = u_source /
 //! u_target`; the actor's mean and std are multiplied by `k`
-//! ([`ahc_nn::TeacherActor::scale_actions`]) and the last-action inputs (`PROPRIO_LAYOUT`'s
-//! `last_action`, in every history step and the current observation, actor and critic) are
-//! normalized as before ([`ahc_nn::RunningNorm::scale_features`]). Away from the upright
+//! ([`ahc_nn::TeacherActor::scale_actions`]) and the last-action inputs
+//! ([`ahc_env::obs::last_action_slots`]: every history step and the current observation of
+//! the actor, the critic's one) are normalized as before ([`ahc_nn::RunningNorm::scale_features`]). Away from the upright
 //! posture the joint targets of a posture-dependent target differ from the source's: that is
 //! the point of warm-starting a balance policy into a posture schedule (docs/results,
 //! "Recovery: balance first"). Actions relative to the current joint positions
@@ -20,7 +20,7 @@
 
 use std::path::Path;
 
-use ahc_env::obs::{PROPRIO_DIM, PROPRIO_LAYOUT};
+use ahc_env::obs::last_action_slots;
 use ahc_run::checkpoints::Checkpoints;
 
 use crate::run_setup::{read_config, read_norm};
@@ -67,10 +67,10 @@ pub fn warm_start(ac: &mut TeacherAc, cfg: &TrainConfig, from: &Path) -> Result<
     ac.actor_norm = read_norm(&dir, "actor_norm.json", ac.actor_norm.dim)?;
     ac.critic_norm = read_norm(&dir, "critic_norm.json", ac.critic_norm.dim)?;
     if k != 1.0 {
-        for norm in [&mut ac.actor_norm, &mut ac.critic_norm] {
-            let slots = last_action_slots(norm.dim);
-            norm.scale_features(slots, k);
-        }
+        let history = cfg.env.history_len;
+        ac.actor_norm
+            .scale_features(last_action_slots(history + 1), k);
+        ac.critic_norm.scale_features(last_action_slots(1), k);
     }
     ac.sync_pending_norms();
     Ok(format!(
@@ -110,18 +110,4 @@ fn factor(src: &TrainConfig, dst: &TrainConfig) -> Result<f64, String> {
         ));
     }
     Ok(if (k - 1.0).abs() <= 1e-12 { 1.0 } else { k })
-}
-
-/// Indices of the last action in every proprioceptive block of a row of `dim` values that
-/// starts with whole blocks (the history, then the current observation; the privileged
-/// values after the last block hold no action).
-fn last_action_slots(dim: usize) -> Vec<usize> {
-    let width: usize = PROPRIO_LAYOUT.iter().map(|(_, n)| n).sum();
-    debug_assert_eq!(width, PROPRIO_DIM);
-    let (name, n) = PROPRIO_LAYOUT[PROPRIO_LAYOUT.len() - 1];
-    debug_assert_eq!(name, "last_action");
-    let at = PROPRIO_DIM - n;
-    (0..dim / PROPRIO_DIM)
-        .flat_map(|b| b * PROPRIO_DIM + at..(b + 1) * PROPRIO_DIM)
-        .collect()
 }
