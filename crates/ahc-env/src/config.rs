@@ -190,6 +190,11 @@ pub const CROUCH_POSE: [(&str, f64); 3] = [
     ("ankle_pitch_joint", -0.87),
 ];
 
+/// The default phase range of the clip starts: the whole clip.
+fn whole_clip() -> [f64; 2] {
+    [0.0, 1.0]
+}
+
 /// Settings of the recovery task (HoST's set-up).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -224,6 +229,20 @@ pub struct RecoverConfig {
     /// trained beside balance (a reverse curriculum of start states).
     #[serde(default)]
     pub standing_start_crouch: f64,
+    /// Share of training episodes that start in a pose of the built-in kinematic stand-up
+    /// clips (`ahc_motion::generate::stand_up`, supine or prone as `prone_share` draws), at a
+    /// phase drawn uniformly in `clip_start_phase` of the clip, at rest, actuated from the
+    /// first step and without the upward force (0 by default; neither HoST nor the paper has
+    /// them). Reference state initialization along a way up: sitting on the hands, on all
+    /// fours, squatting over the feet. Like standing starts they are left out of the curricula
+    /// and the recovery statistics; `episode/clip_start_recovered_share` reports them. Never
+    /// used by the evaluation scene; with `standing_start_share` at most 1.
+    #[serde(default)]
+    pub clip_start_share: f64,
+    /// Phase range of the clip starts, as fractions of the clip's duration in [0, 1] (0: lying,
+    /// 1: standing; default the whole clip).
+    #[serde(default = "whole_clip")]
+    pub clip_start_phase: [f64; 2],
     /// Termination: any joint faster than this [rad/s] (HoST: 300).
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
@@ -260,6 +279,8 @@ impl Default for RecoverConfig {
             prone_share: 0.5,
             standing_start_share: 0.0,
             standing_start_crouch: 0.0,
+            clip_start_share: 0.0,
+            clip_start_phase: whole_clip(),
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
             terminate_fall_after_standing: false,
@@ -472,6 +493,23 @@ impl EnvConfig {
                 "recover.standing_start_share",
                 r.standing_start_share,
                 "must be in [0, 1]",
+            ));
+        }
+        if !((0.0..=1.0).contains(&r.clip_start_share)
+            && r.clip_start_share + r.standing_start_share <= 1.0)
+        {
+            return Err(EnvError::config(
+                "recover.clip_start_share",
+                r.clip_start_share,
+                "must be in [0, 1] with recover.standing_start_share at most 1 in all",
+            ));
+        }
+        let [lo, hi] = r.clip_start_phase;
+        if !(0.0 <= lo && lo <= hi && hi <= 1.0) {
+            return Err(EnvError::config(
+                "recover.clip_start_phase",
+                format!("{:?}", r.clip_start_phase),
+                "must be [lo, hi] with 0 <= lo <= hi <= 1",
             ));
         }
         if !(r.fall_base_height > 0.0 && r.fall_base_height < r.terms.head_height_min) {

@@ -10,6 +10,8 @@ use ahc_sim::{G1Model, NUM_JOINTS, ResetState, RobotSim, physics};
 use ahc_terrain::Terrain;
 use rand::Rng;
 
+use ahc_motion::MotionClip;
+
 use crate::config::{CROUCH_POSE, EnvConfig, SceneKind, TaskKind};
 use crate::context::{FeetState, RobotInfo, StepContext};
 use crate::eval_scene::EvalSceneConfig;
@@ -17,6 +19,22 @@ use crate::history::History;
 use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM, PrivilegedInfo, write_privileged, write_proprio};
 use crate::randomization::EpisodeRandomization;
 use crate::term_set::TermSet;
+
+/// Height [m] a clip start is raised above the deepest point where its pose meets the ground,
+/// so that it settles onto the ground instead of being pushed out of it.
+const CLIP_START_CLEARANCE: f64 = 0.01;
+
+/// Recover: where an episode starts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Start {
+    /// Lying supine or prone, limp for `recover.unactuated` (HoST's start; walk: standing).
+    #[default]
+    Fallen,
+    /// Standing, maybe crouched (`recover.standing_start_share`, `standing_start_crouch`).
+    Standing,
+    /// At rest in a stand-up clip's pose (`recover.clip_start_share`).
+    Clip,
+}
 
 /// Why an episode ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -100,8 +118,8 @@ pub struct FinishedEpisode {
     pub lift_force: f64,
     /// Recover: falls from standing in the episode (`StepContext::fell_after_standing`).
     pub falls_after_standing: usize,
-    /// Recover: the episode started standing (`recover.standing_start_share`), not fallen.
-    pub standing_start: bool,
+    /// Recover: where the episode started (walk: always [`Start::Fallen`]'s slot, unused).
+    pub start: Start,
     /// Recover: the policy step of the first fall from standing (None: no fall).
     pub first_fall_step: Option<usize>,
 }
@@ -135,6 +153,9 @@ pub struct Shared {
     pub terminate_bodies: Vec<usize>,
     pub collision_bodies: Vec<usize>,
     pub seed: u64,
+    /// The supine and the prone stand-up clips at the policy rate, when
+    /// `recover.clip_start_share` is above 0.
+    pub stand_ups: Option<[MotionClip; 2]>,
 }
 
 impl Shared {
@@ -186,6 +207,8 @@ pub struct SlotSnapshot {
     #[serde(default)]
     standing_start: bool,
     #[serde(default)]
+    clip_start: bool,
+    #[serde(default)]
     first_fall_step: Option<usize>,
 }
 
@@ -236,8 +259,8 @@ pub struct Slot {
     stood: bool,
     /// Falls from standing this episode.
     falls_after_standing: usize,
-    /// Recover: this episode started standing (`recover.standing_start_share`).
-    standing_start: bool,
+    /// Recover: where this episode started.
+    start: Start,
     /// Recover: the step of this episode's first fall from standing.
     first_fall_step: Option<usize>,
 }
@@ -285,7 +308,7 @@ impl Slot {
             shortened: false,
             stood: false,
             falls_after_standing: 0,
-            standing_start: false,
+            start: Start::Fallen,
             first_fall_step: None,
             halted: false,
         };
@@ -299,14 +322,55 @@ impl Slot {
         slot
     }
 
-    /// Recover: whether the episode being reset starts standing (`recover.standing_start_share`;
-    /// never in the evaluation scene). Sets `standing_start`; draws from the env's stream only
-    /// when the share is above 0, so runs without standing starts keep their random sequence.
-    fn draw_standing_start(&mut self, sh: &Shared) -> bool {
-        let share = sh.cfg.recover.standing_start_share;
-        self.standing_start =
-            share > 0.0 && Self::eval_scene(sh).is_none() && self.rng.random::<f64>() < share;
-        self.standing_start
+    /// Recover: where the episode being reset starts (`recover.standing_start_share`,
+    /// `recover.clip_start_share`; always fallen in the evaluation scene). Sets `start`; draws
+    /// one number from the env's stream only when a share is above 0, so runs without such
+    /// starts keep their random sequence (and runs with standing starts only keep theirs).
+    fn draw_start(&mut self, sh: &Shared) -> Start {
+        let r = &sh.cfg.recover;
+        let (standing, clip) = (r.standing_start_share, r.clip_start_share);
+        self.start = if (standing > 0.0 || clip > 0.0) && Self::eval_scene(sh).is_none() {
+            let u = self.rng.random::<f64>();
+            if u < standing {
+                Start::Standing
+            } else if u < standing + clip {
+                Start::Clip
+            } else {
+                Start::Fallen
+            }
+        } else {
+            Start::Fallen
+        };
+        self.start
+    }
+
+    /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
+    /// (prone as `recover.prone_share` draws) at a phase drawn in `recover.clip_start_phase`, at
+    /// rest, raised out of the ground where the pose reaches into it (one forward pass).
+    fn clip_state(&mut self, sh: &Shared, yaw_q: [f64; 4]) -> ResetState {
+        let r = &sh.cfg.recover;
+        let clips = sh
+            .stand_ups
+            .as_ref()
+            .expect("built when clip_start_share > 0");
+        let clip = &clips[usize::from(self.rng.random::<f64>() < r.prone_share)];
+        let [lo, hi] = r.clip_start_phase;
+        let t = (lo + self.rng.random::<f64>() * (hi - lo)) * clip.duration();
+        let [x, y, z, w] = clip.root_quat_at(t);
+        let mut s = ResetState {
+            base_pos: [
+                self.origin[0],
+                self.origin[1],
+                self.origin[2] + clip.root_pos_at(t)[2],
+            ],
+            base_quat: quat_mul(&yaw_q, &[w, x, y, z]),
+            base_vel: [0.0; 6],
+            q: clip.joints_at(t),
+            qd: [0.0; NUM_JOINTS],
+        };
+        self.sim.reset(&s);
+        s.base_pos[2] += CLIP_START_CLEARANCE - self.sim.ground_penetration().min(0.0);
+        s
     }
 
     /// Recover: a standing start `s` crouched by a depth drawn in `[0,
@@ -382,11 +446,13 @@ impl Slot {
         };
         let yaw_q = quat_from_axis_angle([0.0, 0.0, 1.0], yaw);
         let ground = self.origin[2];
-        let upright = match cfg.task {
-            TaskKind::Walk => true,
-            TaskKind::Recover => self.draw_standing_start(sh),
+        let kind = match cfg.task {
+            TaskKind::Walk => Start::Standing,
+            TaskKind::Recover => self.draw_start(sh),
         };
-        let start = if upright {
+        let start = if kind == Start::Clip {
+            self.clip_state(sh, yaw_q)
+        } else if kind == Start::Standing {
             let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
             s.base_pos[2] = ground + cfg.sim.standing_height;
             s.base_quat = yaw_q;
@@ -437,7 +503,7 @@ impl Slot {
         self.step_budget = Self::full_budget(cfg);
         self.shortened = false;
         self.unactuated_steps = match cfg.task {
-            TaskKind::Recover if !self.standing_start => {
+            TaskKind::Recover if self.start == Start::Fallen => {
                 (cfg.recover.unactuated / cfg.sim.policy_dt()).round() as usize
             }
             TaskKind::Recover | TaskKind::Walk => 0,
@@ -494,7 +560,8 @@ impl Slot {
             halted: self.halted,
             stood: self.stood,
             falls_after_standing: self.falls_after_standing,
-            standing_start: self.standing_start,
+            standing_start: self.start == Start::Standing,
+            clip_start: self.start == Start::Clip,
             first_fall_step: self.first_fall_step,
         }
     }
@@ -560,7 +627,11 @@ impl Slot {
         self.halted = s.halted;
         self.stood = s.stood;
         self.falls_after_standing = s.falls_after_standing;
-        self.standing_start = s.standing_start;
+        self.start = match (s.standing_start, s.clip_start) {
+            (true, _) => Start::Standing,
+            (false, true) => Start::Clip,
+            (false, false) => Start::Fallen,
+        };
         self.first_fall_step = s.first_fall_step;
         Ok(())
     }
@@ -672,7 +743,7 @@ impl Slot {
                 shortened: self.shortened,
                 lift_force: self.lift_force,
                 falls_after_standing: self.falls_after_standing,
-                standing_start: self.standing_start,
+                start: self.start,
                 first_fall_step: self.first_fall_step,
             });
             // The VecEnv may move the origin (curriculum) before calling `reset`.
@@ -758,7 +829,7 @@ impl Slot {
         let pelvis = sh.g1.layout.pelvis;
         let upright = -self.sim.state().gravity[2];
         let f = if self.lift_force > 0.0
-            && !self.standing_start
+            && self.start == Start::Fallen
             && upright > sh.cfg.recover.force_curriculum.min_uprightness
         {
             self.lift_force

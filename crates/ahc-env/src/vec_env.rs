@@ -20,6 +20,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use ahc_motion::{Posture, stand_up};
 use ahc_sim::ResetState;
 use ahc_sim::{Ground, NUM_JOINTS, build_g1};
 use ahc_terrain::{
@@ -33,7 +34,7 @@ use crate::config::{EnvConfig, ForceRule, SceneKind, TaskKind};
 use crate::context::RobotInfo;
 use crate::error::EnvError;
 use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
-use crate::slot::{EpisodeEnd, Failure, FinishedEpisode, Shared, Slot, SlotSnapshot};
+use crate::slot::{EpisodeEnd, Failure, FinishedEpisode, Shared, Slot, SlotSnapshot, Start};
 use crate::term_set::TermSet;
 
 /// Means over the episodes that finished since the last drain.
@@ -79,6 +80,12 @@ pub struct EpisodeStats {
     /// Mean time the `standing_starts` stayed up before their first fall (the whole episode
     /// without one) [s]; None when none ended.
     pub standing_start_seconds_up: Option<f64>,
+    /// Recover: episodes that started in a stand-up clip's pose (`recover.clip_start_share`),
+    /// left out of the recovery statistics like the standing starts.
+    pub clip_starts: usize,
+    /// Share of `clip_starts` that recovered ([`FinishedEpisode::recovered`]: up at the
+    /// time-out, no fall from standing on the way); None when there were none.
+    pub clip_start_recovered_share: Option<f64>,
 }
 
 /// The curricula's state, saved with a checkpoint so that a resumed run goes on where it
@@ -219,6 +226,11 @@ impl VecEnv {
             0.0
         };
         let randomization_level = cfg.randomization.curriculum.start_level();
+        let stand_ups =
+            (cfg.task == TaskKind::Recover && cfg.recover.clip_start_share > 0.0).then(|| {
+                let hz = 1.0 / cfg.sim.policy_dt();
+                [Posture::Supine, Posture::Prone].map(|p| stand_up(p, hz))
+            });
         let history_len = cfg.history_len;
         let ng = terms.groups.len();
         let shared = Shared {
@@ -230,6 +242,7 @@ impl VecEnv {
             terminate_bodies,
             collision_bodies,
             seed,
+            stand_ups,
         };
         let pool = match if threads == 0 {
             std::thread::available_parallelism().map_or(1, |n| n.get())
@@ -495,13 +508,7 @@ impl VecEnv {
         let judged: Vec<usize> = done
             .iter()
             .copied()
-            .filter(|&i| {
-                !self.slots[i]
-                    .finished
-                    .as_ref()
-                    .expect("done")
-                    .standing_start
-            })
+            .filter(|&i| self.slots[i].finished.as_ref().expect("done").start == Start::Fallen)
             .collect();
         if let (Some(cur), Some(t)) = (&mut self.curriculum, &self.shared.terrain) {
             for &i in &judged {
@@ -768,7 +775,9 @@ impl VecEnv {
         let (eps, cut): (Vec<_>, Vec<_>) = std::mem::take(&mut self.finished)
             .into_iter()
             .partition(|e| !e.shortened);
-        let (standing, eps): (Vec<_>, Vec<_>) = eps.into_iter().partition(|e| e.standing_start);
+        let (standing, eps): (Vec<_>, Vec<_>) =
+            eps.into_iter().partition(|e| e.start == Start::Standing);
+        let (clip, eps): (Vec<_>, Vec<_>) = eps.into_iter().partition(|e| e.start == Start::Clip);
         let mut st = EpisodeStats {
             count: eps.len(),
             shortened: cut.len(),
@@ -784,6 +793,9 @@ impl VecEnv {
                     .sum::<f64>()
                     / standing.len() as f64
             }),
+            clip_starts: clip.len(),
+            clip_start_recovered_share: (!clip.is_empty())
+                .then(|| clip.iter().filter(|e| e.recovered()).count() as f64 / clip.len() as f64),
             ..EpisodeStats::default()
         };
         if eps.is_empty() {

@@ -642,3 +642,77 @@ fn crouched_standing_starts_keep_the_feet_on_the_ground_and_the_pelvis_upright()
     let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
     assert!(err.contains("recover.standing_start_crouch"), "{err}");
 }
+
+#[test]
+fn clip_starts_take_the_stand_up_poses_at_rest_and_are_kept_out_of_the_recovery_statistics() {
+    // `recover.clip_start_share`: episodes start at rest in a pose of the supine or the prone
+    // stand-up clip, at a phase in `clip_start_phase`, nowhere below the ground, actuated from
+    // the first step and without the lift, and reported apart from the recovery statistics.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.clip_start_share = 1.0;
+    cfg.recover.clip_start_phase = [0.4, 0.8];
+    cfg.recover.episode_length = 0.4; // 20 steps
+    cfg.recover.unactuated = 0.2;
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.min_uprightness = -2.0; // lift whatever the posture
+    let n = 16;
+    let mut env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+    let clips = [ahc_motion::Posture::Supine, ahc_motion::Posture::Prone]
+        .map(|p| ahc_motion::stand_up(p, 50.0));
+    let mut seen = [0usize; 2];
+    for s in env.slots() {
+        let st = s.sim.state();
+        // The clip and phase whose joints these are (a 1 ms grid over both clips).
+        let (mut best, mut at) = (f64::INFINITY, (0, 0.0));
+        for (c, clip) in clips.iter().enumerate() {
+            let d = clip.duration();
+            for k in 0..=(d * 1000.0) as usize {
+                let t = k as f64 / 1000.0;
+                let q = clip.joints_at(t);
+                let e = (0..20).map(|j| (q[j] - st.q[j]).abs()).fold(0.0, f64::max);
+                if e < best {
+                    (best, at) = (e, (c, t / d));
+                }
+            }
+        }
+        assert!(best < 0.01, "joints of a clip frame: {best} rad off");
+        assert!(
+            (0.4 - 1e-3..=0.8 + 1e-3).contains(&at.1),
+            "phase {} in the range",
+            at.1
+        );
+        seen[at.0] += 1;
+        assert!(st.qd.iter().all(|v| *v == 0.0), "at rest");
+        assert!(
+            s.sim.ground_penetration() >= 0.0,
+            "nowhere into the ground: {}",
+            s.sim.ground_penetration()
+        );
+    }
+    assert!(seen[0] > 0 && seen[1] > 0, "both clips: {seen:?}");
+    env.step(&vec![0.0f32; n * 20]).unwrap();
+    for s in env.slots() {
+        assert!(s.sim.state().tau.iter().any(|t| *t != 0.0), "actuated");
+        let lifted = s.sim.data().xfrc_applied().iter().any(|w| w[2] != 0.0);
+        assert!(!lifted, "no lift for clip starts");
+    }
+    for _ in 1..20 {
+        env.step(&vec![0.0f32; n * 20]).unwrap();
+    }
+    let st = env.drain_episodes();
+    assert_eq!(st.clip_starts, n);
+    assert_eq!(
+        st.count, 0,
+        "the recovery statistics hold fallen starts only"
+    );
+    assert!(st.clip_start_recovered_share.is_some());
+    let mut bad = cfg.clone();
+    bad.recover.standing_start_share = 0.6;
+    bad.recover.clip_start_share = 0.6;
+    let err = VecEnv::new(bad, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.clip_start_share"), "{err}");
+    cfg.recover.clip_start_phase = [0.9, 0.5];
+    let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.clip_start_phase"), "{err}");
+}

@@ -383,6 +383,21 @@ impl RobotSim {
         Some(reason)
     }
 
+    /// The deepest reach of the robot into the ground [m] among the current contacts: the most
+    /// negative contact distance of a contact with the world body (the plane or height field),
+    /// 0 when none penetrates. Valid after [`Self::reset`] (it runs a forward pass).
+    pub fn ground_penetration(&self) -> f64 {
+        self.data
+            .contact()
+            .iter()
+            .filter(|c| {
+                self.layout.geom_body[c.geom1 as usize] == 0
+                    || self.layout.geom_body[c.geom2 as usize] == 0
+            })
+            .map(|c| c.dist)
+            .fold(0.0, f64::min)
+    }
+
     /// Contact forces per body and per foot, world frame (valid right after the solver ran).
     fn read_contacts(&mut self) {
         let s = &mut self.state;

@@ -12,7 +12,9 @@
 //! (`sim.upright_action_scale`).
 //! START `standing` starts every episode standing in the default pose instead
 //! (`recover.standing_start_share = 1`): the balance alone; `crouch` starts them crouched by
-//! a depth drawn in [0, 1] toward the deep squat (`recover.standing_start_crouch = 1`).
+//! a depth drawn in [0, 1] toward the deep squat (`recover.standing_start_crouch = 1`);
+//! `clip:LO-HI` starts them at rest in a stand-up clip's pose at a phase drawn in [LO, HI] of
+//! the clip (`recover.clip_start_share = 1`, `clip_start_phase = [LO, HI]`; `clip` alone: 0-1).
 //! BALANCE, a second teacher run, hands each env over to it while the robot stands (pelvis
 //! uprightness >= 0.9 and RMS leg deviation from the default pose <= LEGS rad) and back to
 //! RUN once the uprightness drops below 0.7 or the base below 0.5 m: a two-behaviour switch
@@ -45,11 +47,32 @@ fn main() -> Result<(), String> {
         .split(',')
         .map(|s| s.parse().map_err(|e| format!("FACTORS ({s}): {e}")))
         .collect::<Result<_, String>>()?;
-    let (standing, crouch) = match args.get(3).map_or("fallen", String::as_str) {
+    let start = args.get(3).map_or("fallen", String::as_str);
+    let (standing, crouch) = match start {
         "fallen" => (false, 0.0),
         "standing" => (true, 0.0),
         "crouch" => (true, 1.0),
-        other => return Err(format!("START: {other} (fallen, standing or crouch)")),
+        _ if start.starts_with("clip") => (false, 0.0),
+        other => {
+            return Err(format!(
+                "START: {other} (fallen, standing, crouch or clip:LO-HI)"
+            ));
+        }
+    };
+    let clip_phase = match start.strip_prefix("clip") {
+        None => None,
+        Some("") => Some([0.0, 1.0]),
+        Some(range) => {
+            let bad = || format!("START: {start} (clip:LO-HI, e.g. clip:0.5-1)");
+            let (lo, hi) = range
+                .strip_prefix(':')
+                .and_then(|r| r.split_once('-'))
+                .ok_or_else(bad)?;
+            Some([
+                lo.parse().map_err(|_| bad())?,
+                hi.parse().map_err(|_| bad())?,
+            ])
+        }
     };
     let policy = TeacherPolicy::load(&run)?;
     let balance = args
@@ -63,6 +86,12 @@ fn main() -> Result<(), String> {
     let mut cfg = policy.cfg.env.clone();
     cfg.recover.standing_start_share = if standing { 1.0 } else { 0.0 };
     cfg.recover.standing_start_crouch = crouch;
+    if let Some(phase) = clip_phase {
+        cfg.recover.clip_start_share = 1.0;
+        cfg.recover.clip_start_phase = phase;
+    } else {
+        cfg.recover.clip_start_share = 0.0;
+    }
     cfg.random_initial_episode_length = false;
     cfg.randomization.set_all(false);
     cfg.recover.force_curriculum.enabled = false;
@@ -88,10 +117,11 @@ fn main() -> Result<(), String> {
         run.display(),
         policy.iteration,
         cfg.recover.episode_length,
-        match (standing, crouch > 0.0) {
-            (true, true) => "crouched",
-            (true, false) => "standing",
-            (false, _) => "fallen",
+        match (standing, crouch > 0.0, clip_phase) {
+            (_, _, Some([lo, hi])) => format!("clip ({lo}-{hi} of the stand-up)"),
+            (true, true, _) => "crouched".into(),
+            (true, false, _) => "standing".into(),
+            (false, _, None) => "fallen".into(),
         }
     );
     println!(
