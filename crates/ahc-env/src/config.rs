@@ -119,6 +119,13 @@ pub struct ForceCurriculum {
     pub action_scale_step: f64,
     /// Lowest action scale of the action bound [rad per unit action] (HoST 0.25).
     pub action_scale_min: f64,
+    /// Head heights [m] over which the force fades: the whole force while the head is at
+    /// `[0]` or below, none at `[1]` or above, linear between. None (the default, HoST's):
+    /// the same force at any height. A band below 1 m helps the robot rise but lets it
+    /// stand at its own weight, so the balance it learns up there is the balance it needs
+    /// alone (a lifted robot that stands is light and hops).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub head_band: Option<[f64; 2]>,
 }
 
 impl ForceCurriculum {
@@ -147,6 +154,15 @@ impl ForceCurriculum {
                 return Err(EnvError::config(&name(field), v, &format!("must be {req}")));
             }
         }
+        if let Some([lo, hi]) = self.head_band
+            && !(lo.is_finite() && hi.is_finite() && lo < hi)
+        {
+            return Err(EnvError::config(
+                &name("head_band"),
+                format!("{:?}", [lo, hi]),
+                "must be [lo, hi] with lo < hi [m]",
+            ));
+        }
         Ok(())
     }
 }
@@ -162,6 +178,7 @@ impl Default for ForceCurriculum {
             min_uprightness: 0.5,
             action_scale_step: 0.0,
             action_scale_min: 0.25,
+            head_band: None,
         }
     }
 }

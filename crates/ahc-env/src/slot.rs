@@ -827,15 +827,20 @@ impl Slot {
     /// the `perturbation` where there is one.
     fn apply_lift(&mut self, sh: &Shared) {
         let pelvis = sh.g1.layout.pelvis;
-        let upright = -self.sim.state().gravity[2];
-        let f = if self.lift_force > 0.0
-            && self.start == Start::Fallen
-            && upright > sh.cfg.recover.force_curriculum.min_uprightness
-        {
-            self.lift_force
-        } else {
-            0.0
-        };
+        let fc = &sh.cfg.recover.force_curriculum;
+        let st = self.sim.state();
+        let upright = -st.gravity[2];
+        let f =
+            if self.lift_force > 0.0 && self.start == Start::Fallen && upright > fc.min_uprightness
+            {
+                let fade = fc.head_band.map_or(1.0, |[lo, hi]| {
+                    let head = st.head_height - sh.ground(st.base_pos[0], st.base_pos[1]);
+                    ((hi - head) / (hi - lo)).clamp(0.0, 1.0)
+                });
+                self.lift_force * fade
+            } else {
+                0.0
+            };
         let xfrc = self.sim.data_mut().xfrc_applied_mut();
         xfrc[pelvis] = [0.0, 0.0, f, 0.0, 0.0, 0.0];
         if !self.perturbation.is_empty() {

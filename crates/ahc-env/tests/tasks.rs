@@ -716,3 +716,48 @@ fn clip_starts_take_the_stand_up_poses_at_rest_and_are_kept_out_of_the_recovery_
     let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
     assert!(err.contains("recover.clip_start_phase"), "{err}");
 }
+
+#[test]
+fn the_lift_fades_over_its_head_band() {
+    // `recover.force_curriculum.head_band = [lo, hi]`: the whole force with the head at lo or
+    // below, none at hi or above, linear between (fallen starts, which lie with the head low).
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.min_uprightness = -2.0; // lift whatever the posture
+    let n = 4;
+    let lift_after_one_step = |band: Option<[f64; 2]>| {
+        let mut c = cfg.clone();
+        c.recover.force_curriculum.head_band = band;
+        let mut env = VecEnv::new(c, n, 1, 4).unwrap();
+        let head = env.slots()[0].sim.state().head_height;
+        let force = env.lift_force();
+        env.step(&vec![0.0f32; n * 20]).unwrap();
+        let lifted = env.slots()[0]
+            .sim
+            .data()
+            .xfrc_applied()
+            .iter()
+            .map(|w| w[2])
+            .fold(0.0, f64::max);
+        (head, force, lifted)
+    };
+    let (head, force, full) = lift_after_one_step(None);
+    assert!(
+        force > 100.0 && (full - force).abs() < 1e-9,
+        "{full} of {force} N"
+    );
+    assert!(head < 0.5, "a fallen start's head is low: {head} m");
+    let (_, _, below) = lift_after_one_step(Some([head + 0.1, head + 0.5]));
+    assert!((below - force).abs() < 1e-9, "below the band: all {below}");
+    let (_, _, above) = lift_after_one_step(Some([head - 0.5, head - 0.1]));
+    assert_eq!(above, 0.0, "above the band: none");
+    let (_, _, mid) = lift_after_one_step(Some([head - 0.1, head + 0.3]));
+    assert!(
+        (mid - 0.75 * force).abs() < 1e-6,
+        "a quarter into the band: {mid} of {force} N"
+    );
+    cfg.recover.force_curriculum.head_band = Some([1.0, 0.8]);
+    let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("head_band"), "{err}");
+}
