@@ -119,7 +119,7 @@ pub struct ForceCurriculum {
     pub action_scale_step: f64,
     /// Lowest action scale of the action bound [rad per unit action] (HoST 0.25).
     pub action_scale_min: f64,
-    /// Head heights [m] over which the force fades: the whole force while the head is at
+    /// Head heights [m] above the ground under the base over which the force fades: the whole force while the head is at
     /// `[0]` or below, none at `[1]` or above, linear between. None (the default, HoST's):
     /// the same force at any height. A band below 1 m helps the robot rise but lets it
     /// stand at its own weight, so the balance it learns up there is the balance it needs

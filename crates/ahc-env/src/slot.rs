@@ -20,9 +20,12 @@ use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM, PrivilegedInfo, write_privileged, 
 use crate::randomization::EpisodeRandomization;
 use crate::term_set::TermSet;
 
-/// Height [m] a clip start is raised above the deepest point where its pose meets the ground,
-/// so that it settles onto the ground instead of being pushed out of it.
-const CLIP_START_CLEARANCE: f64 = 0.01;
+/// Height [m] of a clip start's lowest point above the ground: it settles onto the ground
+/// instead of being pushed out of it.
+const CLIP_START_CLEARANCE: f64 = 0.005;
+/// How far [m] a clip start's pose is first sunk below the clip's root height to find its
+/// lowest point (more than any pose of the clips floats above the ground).
+const CLIP_START_SINK: f64 = 0.3;
 
 /// Recover: where an episode starts.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -346,7 +349,8 @@ impl Slot {
 
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
     /// (prone as `recover.prone_share` draws) at a phase drawn in `recover.clip_start_phase`, at
-    /// rest, raised out of the ground where the pose reaches into it (one forward pass).
+    /// rest, its lowest point just above the ground (one forward pass; on a height field the
+    /// contact depth is along the surface normal, so slopes leave it a little off).
     fn clip_state(&mut self, sh: &Shared, yaw_q: [f64; 4]) -> ResetState {
         let r = &sh.cfg.recover;
         let clips = sh
@@ -356,20 +360,23 @@ impl Slot {
         let clip = &clips[usize::from(self.rng.random::<f64>() < r.prone_share)];
         let [lo, hi] = r.clip_start_phase;
         let t = (lo + self.rng.random::<f64>() * (hi - lo)) * clip.duration();
-        let [x, y, z, w] = clip.root_quat_at(t);
         let mut s = ResetState {
             base_pos: [
                 self.origin[0],
                 self.origin[1],
                 self.origin[2] + clip.root_pos_at(t)[2],
             ],
-            base_quat: quat_mul(&yaw_q, &[w, x, y, z]),
+            base_quat: quat_mul(&yaw_q, &ahc_motion::quat::to_wxyz(&clip.root_quat_at(t))),
             base_vel: [0.0; 6],
             q: clip.joints_at(t),
             qd: [0.0; NUM_JOINTS],
         };
+        // Sink the pose into the ground, then lift it by the deepest penetration: its lowest
+        // point ends `CLIP_START_CLEARANCE` above the ground, whether the clip's root height
+        // had it in the air or in the ground (contacts only report penetrations).
+        s.base_pos[2] -= CLIP_START_SINK;
         self.sim.reset(&s);
-        s.base_pos[2] += CLIP_START_CLEARANCE - self.sim.ground_penetration().min(0.0);
+        s.base_pos[2] += CLIP_START_CLEARANCE - self.sim.ground_penetration();
         s
     }
 
@@ -446,6 +453,8 @@ impl Slot {
         };
         let yaw_q = quat_from_axis_angle([0.0, 0.0, 1.0], yaw);
         let ground = self.origin[2];
+        // The walk task starts standing but leaves `self.start` at `Fallen`: its episodes are
+        // the ones every curriculum and statistic judges.
         let kind = match cfg.task {
             TaskKind::Walk => Start::Standing,
             TaskKind::Recover => self.draw_start(sh),

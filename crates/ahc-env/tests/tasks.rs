@@ -661,6 +661,8 @@ fn clip_starts_take_the_stand_up_poses_at_rest_and_are_kept_out_of_the_recovery_
     let clips = [ahc_motion::Posture::Supine, ahc_motion::Posture::Prone]
         .map(|p| ahc_motion::stand_up(p, 50.0));
     let mut seen = [0usize; 2];
+    let mut lowered = Vec::new();
+    let f0 = env.curriculum_state().lift_forces;
     for s in env.slots() {
         let st = s.sim.state();
         // The clip and phase whose joints these are (a 1 ms grid over both clips).
@@ -684,10 +686,29 @@ fn clip_starts_take_the_stand_up_poses_at_rest_and_are_kept_out_of_the_recovery_
         );
         seen[at.0] += 1;
         assert!(st.qd.iter().all(|v| *v == 0.0), "at rest");
+        // The pelvis pitched as the clip's (the heading is random, gravity's z is not).
+        let t = at.1 * clips[at.0].duration();
+        let [qx, qy, _, _] = clips[at.0].root_quat_at(t);
+        let clip_up = 1.0 - 2.0 * (qx * qx + qy * qy); // z of the pelvis's z axis
         assert!(
-            s.sim.ground_penetration() >= 0.0,
-            "nowhere into the ground: {}",
-            s.sim.ground_penetration()
+            (-st.gravity[2] - clip_up).abs() < 0.02,
+            "uprightness {} where the clip's is {clip_up}",
+            -st.gravity[2]
+        );
+        // Nowhere into the ground, and the lowest point 5 mm above it: 6 mm lower touches.
+        assert_eq!(s.sim.ground_penetration(), 0.0, "nowhere into the ground");
+        let mut touch = s.sim.reset_state().clone();
+        touch.base_pos[2] -= 0.006;
+        lowered.push(touch);
+    }
+    let g1 = ahc_sim::build_g1(&cfg.sim, ahc_sim::Ground::Plane).unwrap();
+    let mut sim = ahc_sim::RobotSim::new(&g1, &cfg.sim, [0.0; 3]);
+    for touch in &lowered {
+        sim.reset(touch);
+        let pen = sim.ground_penetration();
+        assert!(
+            (-0.0015..0.0).contains(&pen),
+            "6 mm lower reaches {pen} m in"
         );
     }
     assert!(seen[0] > 0 && seen[1] > 0, "both clips: {seen:?}");
@@ -701,6 +722,11 @@ fn clip_starts_take_the_stand_up_poses_at_rest_and_are_kept_out_of_the_recovery_
         env.step(&vec![0.0f32; n * 20]).unwrap();
     }
     let st = env.drain_episodes();
+    assert_eq!(
+        env.curriculum_state().lift_forces,
+        f0,
+        "clip starts move no force"
+    );
     assert_eq!(st.clip_starts, n);
     assert_eq!(
         st.count, 0,
