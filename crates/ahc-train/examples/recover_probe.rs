@@ -9,7 +9,9 @@
 //! (to the end without one). Then, of the episodes that end with the head below 1 m, how many
 //! end with the pelvis upright (uprightness >= 0.9: sitting or kneeling), and their mean
 //! uprightness, RMS leg deviation from the default pose and action scale
-//! (`sim.upright_action_scale`).
+//! (`sim.upright_action_scale`); and, at each env's first step with the head at 1 m, the mean
+//! base vertical speed, the pelvis's xy distance from the feet's mean, the base's tilting rate
+//! and the feet on the ground: a jump arrives fast with the feet off, a topple off the feet.
 //! START `standing` starts every episode standing in the default pose instead
 //! (`recover.standing_start_share = 1`): the balance alone; `crouch` starts them crouched by
 //! a depth drawn in [0, 1] toward the deep squat (`recover.standing_start_crouch = 1`);
@@ -138,6 +140,9 @@ fn main() -> Result<(), String> {
         let (mut up_steps, mut first_fall) = (vec![0usize; envs], vec![false; envs]);
         // Which envs the balance teacher drives, and how often it took over.
         let (mut balancing, mut handovers) = (vec![false; envs], 0usize);
+        // At each env's first step with the head at 1 m: (base vertical speed [m/s], pelvis to
+        // the feet's mean xy [m], |base angular velocity xy| [rad/s], feet on the ground).
+        let mut arrival: Vec<[f64; 4]> = Vec::new();
         let d = cfg.sim.default_q();
         let a_dim = std.len();
         for _ in 0..steps - 1 {
@@ -174,6 +179,19 @@ fn main() -> Result<(), String> {
             env.step(&a).map_err(|e| e.to_string())?;
             let (base, head) = (env.base_heights(), env.head_heights());
             for i in 0..envs {
+                if !reached[i] && head[i] >= 1.0 {
+                    let st = env.slots()[i].sim.state();
+                    let feet: [f64; 2] =
+                        std::array::from_fn(|k| 0.5 * (st.feet_pos[0][k] + st.feet_pos[1][k]));
+                    let offset = (st.base_pos[0] - feet[0]).hypot(st.base_pos[1] - feet[1]);
+                    let on_ground = (0..2).filter(|&k| st.foot_in_contact(k, 1.0)).count();
+                    arrival.push([
+                        st.base_lin_vel_world[2],
+                        offset,
+                        st.base_ang_vel[0].hypot(st.base_ang_vel[1]),
+                        on_ground as f64,
+                    ]);
+                }
                 reached[i] |= head[i] >= 1.0;
                 fell[i] |= reached[i] && base[i] < 0.5;
                 up[i] |= head[i] >= 1.0;
@@ -200,6 +218,18 @@ fn main() -> Result<(), String> {
             head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64,
             up_steps.iter().sum::<usize>() as f64 * cfg.sim.policy_dt() / envs as f64
         );
+        if !arrival.is_empty() {
+            let m = |k: usize| arrival.iter().map(|a| a[k]).sum::<f64>() / arrival.len() as f64;
+            println!(
+                "        on first reaching 1 m ({} envs): base rising at {:.2} m/s, pelvis {:.2} m \
+                 from the feet's mean (xy), tilting at {:.2} rad/s, {:.2} feet on the ground",
+                arrival.len(),
+                m(0),
+                m(1),
+                m(2),
+                m(3)
+            );
+        }
         if balance.is_some() {
             println!(
                 "        balance teacher: {handovers} handovers, driving {} of {envs} at the end",
