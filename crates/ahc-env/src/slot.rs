@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use ahc_sim::math::{quat_from_axis_angle, quat_mul};
+use ahc_sim::math::{band_ramp, quat_from_axis_angle, quat_mul};
 use ahc_sim::rng::{Rng as SimRng, stream};
 use ahc_sim::{G1Model, NUM_JOINTS, ResetState, RobotSim, physics};
 use ahc_terrain::Terrain;
@@ -842,9 +842,9 @@ impl Slot {
         let f =
             if self.lift_force > 0.0 && self.start == Start::Fallen && upright > fc.min_uprightness
             {
-                let fade = fc.head_band.map_or(1.0, |[lo, hi]| {
+                let fade = fc.head_band.map_or(1.0, |band| {
                     let head = st.head_height - sh.ground(st.base_pos[0], st.base_pos[1]);
-                    ((hi - head) / (hi - lo)).clamp(0.0, 1.0)
+                    1.0 - band_ramp(head, band)
                 });
                 self.lift_force * fade
             } else {

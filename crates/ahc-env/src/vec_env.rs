@@ -782,9 +782,7 @@ impl VecEnv {
             count: eps.len(),
             shortened: cut.len(),
             standing_starts: standing.len(),
-            standing_start_kept_share: (!standing.is_empty()).then(|| {
-                standing.iter().filter(|e| e.recovered()).count() as f64 / standing.len() as f64
-            }),
+            standing_start_kept_share: recovered_share(&standing),
             standing_start_seconds_up: (!standing.is_empty()).then(|| {
                 let dt = self.shared.cfg.sim.policy_dt();
                 standing
@@ -794,8 +792,7 @@ impl VecEnv {
                     / standing.len() as f64
             }),
             clip_starts: clip.len(),
-            clip_start_recovered_share: (!clip.is_empty())
-                .then(|| clip.iter().filter(|e| e.recovered()).count() as f64 / clip.len() as f64),
+            clip_start_recovered_share: recovered_share(&clip),
             ..EpisodeStats::default()
         };
         if eps.is_empty() {
@@ -830,7 +827,7 @@ impl VecEnv {
             .filter(|e| e.succeeded(TaskKind::Recover))
             .count() as f64
             / n;
-        st.recovered_share = eps.iter().filter(|e| e.recovered()).count() as f64 / n;
+        st.recovered_share = recovered_share(&eps).expect("eps is not empty");
         st.mean_falls_after_standing = eps
             .iter()
             .map(|e| e.falls_after_standing as f64)
@@ -847,6 +844,12 @@ impl VecEnv {
         });
         st
     }
+}
+
+/// The share of `eps` that recovered ([`FinishedEpisode::recovered`]); None when empty.
+fn recovered_share(eps: &[FinishedEpisode]) -> Option<f64> {
+    (!eps.is_empty())
+        .then(|| eps.iter().filter(|e| e.recovered()).count() as f64 / eps.len() as f64)
 }
 
 /// HoST's action bound: moves an env's action scale by `sign * action_scale_step` within

@@ -33,6 +33,13 @@ pub fn quat_normalize(q: [f64; 4]) -> [f64; 4] {
     }
 }
 
+/// Where `x` lies in `band = [lo, hi]`: 0 at `lo` or below, 1 at `hi` or above, linear
+/// between (`lo < hi`). The posture-dependent action scale and the lift's fade use it.
+#[inline]
+pub fn band_ramp(x: f64, [lo, hi]: [f64; 2]) -> f64 {
+    ((x - lo) / (hi - lo)).clamp(0.0, 1.0)
+}
+
 /// Quaternion of a rotation by `angle` [rad] about the unit `axis`.
 pub fn quat_from_axis_angle(axis: [f64; 3], angle: f64) -> [f64; 4] {
     let (s, c) = (0.5 * angle).sin_cos();

@@ -9,6 +9,7 @@
 //! at any speed, unbounded power, and a recovery policy learns to launch itself metres high.
 //! The simulator evaluates it every physics substep.
 
+use crate::math::band_ramp;
 use crate::robot::NUM_JOINTS;
 
 /// Per-joint PD parameters of one environment (randomization scales them per episode).
@@ -105,9 +106,8 @@ impl PostureScale {
         let Some(up) = self.upright else {
             return self.alpha;
         };
-        let ramp = |x: f64, [lo, hi]: [f64; 2]| ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
-        let w = ramp(-gravity[2], self.tilt_band)
-            * (1.0 - ramp(leg_deviation(q, default_q), self.leg_band));
+        let w = band_ramp(-gravity[2], self.tilt_band)
+            * (1.0 - band_ramp(leg_deviation(q, default_q), self.leg_band));
         self.alpha + (up - self.alpha) * w
     }
 }
