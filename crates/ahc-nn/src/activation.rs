@@ -4,6 +4,7 @@
 //! All functions are element-wise: `[..] -> [..]`.
 
 use burn::prelude::*;
+use burn::tensor::activation::relu;
 use serde::{Deserialize, Serialize};
 
 /// A hidden-layer activation.
@@ -32,14 +33,18 @@ impl Activation {
     pub fn apply<const D: usize>(&self, z: Tensor<D>) -> Tensor<D> {
         match *self {
             Activation::Elu => {
-                // exp only of the non-positive part, so that neither the value nor its
-                // backward can overflow for large positive pre-activations.
-                let positive = z.clone().greater_scalar(0.0);
-                let negative = z.clone().clamp_max(0.0).exp().sub_scalar(1.0);
-                negative.mask_where(positive, z)
+                // relu(z) + exp(min(z, 0)) - 1, min(z, 0) written -relu(-z): the same values
+                // as the masked form (exp of the non-positive part only, so neither the value
+                // nor its backward can overflow), from ops that burn's CPU backend runs at
+                // memory speed: a hidden layer's forward + backward costs half the masked
+                // form's (`examples/update_profile.rs`, docs/results/throughput.md).
+                let positive = relu(z.clone());
+                let negative = relu(z.neg()).neg().exp().sub_scalar(1.0);
+                positive + negative
             }
             Activation::LeakyRelu { slope } => {
-                burn::tensor::activation::leaky_relu(z, f64::from(slope))
+                // relu(z) - slope relu(-z), the same fast ops as ELU's.
+                relu(z.clone()) - relu(z.neg()).mul_scalar(slope)
             }
             Activation::Tanh => z.tanh(),
         }
@@ -49,9 +54,8 @@ impl Activation {
     pub fn derivative<const D: usize>(&self, z: Tensor<D>) -> Tensor<D> {
         match *self {
             Activation::Elu => {
-                let positive = z.clone().greater_scalar(0.0);
-                let ones = z.ones_like();
-                z.clamp_max(0.0).exp().mask_where(positive, ones)
+                // exp(min(z, 0)): 1 for z > 0, exp(z) otherwise.
+                relu(z.neg()).neg().exp()
             }
             Activation::LeakyRelu { slope } => {
                 let positive = z.clone().greater_scalar(0.0);

@@ -1,5 +1,6 @@
 //! Unit tests of the crate (one test binary). Helpers to move data in and out of tensors.
 
+mod activation;
 mod checkpoint;
 mod discriminator;
 mod gaussian;
