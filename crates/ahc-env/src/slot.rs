@@ -575,9 +575,9 @@ impl Slot {
         }
     }
 
-    /// Puts back a [`Self::snapshot`] taken between steps (no finished episode pending), the
-    /// randomized model copy included.
-    pub fn restore(&mut self, sh: &Shared, s: SlotSnapshot) -> Result<(), String> {
+    /// Whether a [`Self::snapshot`] fits this slot's config (widths of the actions,
+    /// observations, reward terms and history); changes nothing.
+    pub fn fits(&self, s: &SlotSnapshot) -> Result<(), String> {
         let fits = |name: &str, len: usize, want: usize| {
             if len == want {
                 Ok(())
@@ -601,6 +601,16 @@ impl Slot {
                 self.history.len()
             ));
         }
+        if s.randomization.is_none() {
+            return Err("no episode randomization (saved before a reset?)".into());
+        }
+        Ok(())
+    }
+
+    /// Puts back a [`Self::snapshot`] taken between steps (no finished episode pending), the
+    /// randomized model copy included.
+    pub fn restore(&mut self, sh: &Shared, s: SlotSnapshot) -> Result<(), String> {
+        self.fits(&s)?;
         match &s.randomization {
             Some(r) => self.install_model(sh, r),
             None => return Err("no episode randomization (saved before a reset?)".into()),

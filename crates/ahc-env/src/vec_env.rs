@@ -654,7 +654,8 @@ impl VecEnv {
         })
     }
 
-    /// Puts back a [`Self::snapshot`] of a VecEnv built from the same config and env count.
+    /// Puts back a [`Self::snapshot`] of a VecEnv built from the same config and env count; a
+    /// snapshot whose shapes do not fit is refused before anything changes.
     pub fn restore(&mut self, s: EnvSnapshot) -> Result<(), EnvError> {
         let n = self.slots.len();
         if s.slots.len() != n {
@@ -668,6 +669,12 @@ impl VecEnv {
                 "a saved env state of another scene (terrain curriculum present in one only)"
                     .into(),
             ));
+        }
+        // Every slot is checked before any is changed: a state that does not fit (a config
+        // edited since, e.g. a reward term added) leaves the env as it was.
+        for (i, (slot, saved)) in self.slots.iter().zip(&s.slots).enumerate() {
+            slot.fits(saved)
+                .map_err(|e| EnvError::Argument(format!("saved env state of env {i}: {e}")))?;
         }
         let sh = &self.shared;
         for (i, (slot, saved)) in self.slots.iter_mut().zip(s.slots).enumerate() {
@@ -865,4 +872,33 @@ fn move_action_bound(cfg: &EnvConfig, slot: &mut Slot, sign: f64) {
     slot.sim
         .set_action_scale(beta)
         .expect("the bound's range is validated");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_restore_checks_every_env_before_it_changes_one() {
+        let cfg = EnvConfig::for_task(TaskKind::Recover);
+        let mut other = cfg.clone();
+        other.history_len = cfg.history_len - 1;
+        let zero = vec![0.0f32; 2 * NUM_JOINTS];
+        let mut a = VecEnv::new(other, 2, 1, 0).unwrap();
+        a.step(&zero).unwrap();
+        let mut b = VecEnv::new(cfg, 2, 1, 5).unwrap();
+        b.step(&zero).unwrap();
+        // Env 0 from an older state of b (it fits), env 1 from a (it does not).
+        let mut mixed = b.snapshot().unwrap();
+        mixed.slots[1] = a.snapshot().unwrap().slots[1].clone();
+        b.step(&zero).unwrap();
+        let before = b.snapshot().unwrap();
+        let err = b.restore(mixed).unwrap_err().to_string();
+        assert!(err.contains("env 1") && err.contains("history of"), "{err}");
+        assert_eq!(
+            b.snapshot().unwrap(),
+            before,
+            "env 0 was not put back either"
+        );
+    }
 }

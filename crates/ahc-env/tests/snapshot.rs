@@ -90,3 +90,20 @@ fn a_snapshot_does_not_fit_another_env_count() {
     let err = b.restore(a.snapshot().unwrap()).unwrap_err().to_string();
     assert!(err.contains("2 envs for 3"), "{err}");
 }
+
+#[test]
+fn a_snapshot_of_another_config_is_refused_before_anything_changes() {
+    // A history of another length stands for any config edited since the checkpoint (a
+    // reward term added changes the term widths the same way).
+    let cfg = EnvConfig::for_task(TaskKind::Recover);
+    let mut other = cfg.clone();
+    other.history_len = cfg.history_len - 1;
+    let mut a = VecEnv::new(other, 2, 1, 0).unwrap();
+    a.step(&actions(2, 0)).unwrap();
+    let mut b = VecEnv::new(cfg, 2, 1, 5).unwrap();
+    b.step(&actions(2, 1)).unwrap();
+    let before = b.snapshot().unwrap();
+    let err = b.restore(a.snapshot().unwrap()).unwrap_err().to_string();
+    assert!(err.contains("env 0") && err.contains("history of"), "{err}");
+    assert_eq!(b.snapshot().unwrap(), before, "the env is as it was");
+}

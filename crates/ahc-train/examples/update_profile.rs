@@ -75,13 +75,20 @@ fn main() {
         for _ in 0..reps {
             f();
         }
-        println!("{label}: {:.1} ms", t.elapsed().as_secs_f64() / reps as f64 * 1e3);
+        println!(
+            "{label}: {:.1} ms",
+            t.elapsed().as_secs_f64() / reps as f64 * 1e3
+        );
     };
     time("encoder+actor forward", &|| {
         let _ = model.actor.forward(hist.clone(), cur.clone()).into_data();
     });
     time("encoder+actor forward+backward", &|| {
-        let _ = model.actor.forward(hist.clone(), cur.clone()).sum().backward();
+        let _ = model
+            .actor
+            .forward(hist.clone(), cur.clone())
+            .sum()
+            .backward();
     });
     time("critics forward", &|| {
         let _ = model.critics.forward(crit.clone()).into_data();
@@ -94,7 +101,8 @@ fn main() {
         let _ = one.forward(crit.clone()).sum().backward();
     });
     let a = x(256);
-    let w = Tensor::<2>::from_data(TensorData::new(rand_vec(256 * 256), [256, 256]), &dev).require_grad();
+    let w = Tensor::<2>::from_data(TensorData::new(rand_vec(256 * 256), [256, 256]), &dev)
+        .require_grad();
     time("bare matmul [rows,256]x[256,256] forward", &|| {
         let _ = a.clone().matmul(w.clone()).into_data();
     });
@@ -123,17 +131,27 @@ fn main() {
         let _ = a.clone().into_data();
     });
     time("matmul+ELU fwd+bwd", &|| {
-        let _ = ahc_nn::Activation::Elu.apply(a.clone().matmul(w.clone())).sum().backward();
+        let _ = ahc_nn::Activation::Elu
+            .apply(a.clone().matmul(w.clone()))
+            .sum()
+            .backward();
     });
     time("matmul+burn elu fwd+bwd", &|| {
-        let _ = burn::tensor::activation::elu(a.clone().matmul(w.clone()), 1.0).sum().backward();
+        let _ = burn::tensor::activation::elu(a.clone().matmul(w.clone()), 1.0)
+            .sum()
+            .backward();
     });
     time("matmul+relu fwd+bwd", &|| {
-        let _ = burn::tensor::activation::relu(a.clone().matmul(w.clone())).sum().backward();
+        let _ = burn::tensor::activation::relu(a.clone().matmul(w.clone()))
+            .sum()
+            .backward();
     });
     let fast_elu = |z: Tensor<2>| {
         let pos = burn::tensor::activation::relu(z.clone());
-        let neg = burn::tensor::activation::relu(z.neg()).neg().exp().sub_scalar(1.0);
+        let neg = burn::tensor::activation::relu(z.neg())
+            .neg()
+            .exp()
+            .sub_scalar(1.0);
         pos + neg
     };
     time("fast ELU forward", &|| {
@@ -170,7 +188,9 @@ fn main() {
         let _ = c128.clone().matmul(w1.clone()).into_data();
     });
     time("cat 4 x [rows,1]", &|| {
-        let v: Vec<Tensor<2>> = (0..4).map(|_| c128.clone().slice([0..rows, 0..1])).collect();
+        let v: Vec<Tensor<2>> = (0..4)
+            .map(|_| c128.clone().slice([0..rows, 0..1]))
+            .collect();
         let _ = Tensor::cat(v, 1).into_data();
     });
     time("matmul fwd+bwd", &|| {

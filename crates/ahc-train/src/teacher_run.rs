@@ -293,19 +293,32 @@ pub fn train_until(
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_checkpoint(&mut ac, &mut env.amp, &dir)?;
         let path = dir.join("curriculum.json");
+        let mut episodes_restored = false;
         if let Some(s) = read_run_state::<RunState>(&dir)? {
+            let file = dir.join(RUN_STATE_FILE);
             let [a, c] = s.pending_norms;
             let norm = |v: Vec<f64>, dim| {
                 ahc_nn::RunningNorm::from_vec(dim, &v).map_err(|e| e.to_string())
             };
             let (da, dc) = (ac.actor_norm.dim, ac.critic_norm.dim);
-            env.restore(s.env, s.amp_rings)
-                .and_then(|()| ac.set_pending_norms(norm(a, da)?, norm(c, dc)?))
-                .map_err(|e| format!("{}: {e}", dir.join(RUN_STATE_FILE).display()))?;
+            norm(a, da)
+                .and_then(|a| ac.set_pending_norms(a, norm(c, dc)?))
+                .map_err(|e| format!("{}: {e}", file.display()))?;
             learning_rate = Some(s.learning_rate);
+            // Episodes saved under another config (a reward term added, AMP switched) do not
+            // fit; they are refused before anything changes, and the run goes on from new
+            // episodes with everything else of the checkpoint.
+            match env.restore(s.env, s.amp_rings) {
+                Ok(()) => episodes_restored = true,
+                Err(e) => eprintln!(
+                    "{}: {e}: the saved episodes do not fit this config (edited since the \
+                     checkpoint?): the envs start new episodes",
+                    file.display()
+                ),
+            }
         }
         // Without the env state: at least the curricula go on where they were.
-        if learning_rate.is_none() {
+        if !episodes_restored {
             match std::fs::read(&path) {
                 Ok(bytes) => {
                     let state: CurriculumState = serde_json::from_slice(&bytes)

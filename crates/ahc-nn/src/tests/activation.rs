@@ -27,8 +27,7 @@ fn activations_match_their_formulas_with_gradients_and_derivatives() {
         Activation::LeakyRelu { slope: 0.2 },
         Activation::Tanh,
     ] {
-        let (want, want_grad): (Vec<f32>, Vec<f32>) =
-            Z.iter().map(|&z| textbook(act, z)).unzip();
+        let (want, want_grad): (Vec<f32>, Vec<f32>) = Z.iter().map(|&z| textbook(act, z)).unzip();
         let z = t1(&Z, &dev).require_grad();
         let y = act.apply(z.clone());
         assert_close(&vals(y.clone()), &want, 1e-6, &format!("{act:?} value"));

@@ -39,6 +39,7 @@
 //! | name | formula | scale | group |
 //! |---|---|---|---|
 //! | `post_fall_after_standing` | `I(h_base < 0.5 after h_head reached 1 m)`, once per fall | 0 | post_task |
+//! | `style_rise_speed` | `relu(v^world_z - v_rise)^2`, `v_rise` = `rise_speed_max` | 0 | style |
 //!
 //! The task group multiplies its terms (HoST; see `crate::term::Combine`), so both task scales
 //! are 1.
@@ -131,6 +132,9 @@ pub struct RecoverTermParams {
     pub feet_distance_band: [f64; 2],
     /// Margin of `post_feet_distance`'s tolerance [m] (paper 0.1).
     pub feet_distance_margin: f64,
+    /// Upward base speed above which `style_rise_speed` penalizes [m/s] (a project term;
+    /// 0.6: a brisk human stand-up).
+    pub rise_speed_max: f64,
 }
 
 impl Default for RecoverTermParams {
@@ -154,6 +158,7 @@ impl Default for RecoverTermParams {
             base_height_target: 0.75,
             feet_distance_band: [0.3, 0.4],
             feet_distance_margin: 0.1,
+            rise_speed_max: 0.6,
         }
     }
 }
@@ -166,7 +171,7 @@ impl RecoverTermParams {
         let unit = -1.0..=1.0;
         // (field, value, requirement holds, requirement); every value must also be finite.
         #[rustfmt::skip]
-        let rules: [(&str, f64, bool, String); 17] = [
+        let rules: [(&str, f64, bool, String); 18] = [
             ("h_stage1", p.h_stage1, p.h_stage1 > 0.0, "> 0".into()),
             ("h_stage2", p.h_stage2, p.h_stage2 >= p.h_stage1, format!(">= h_stage1 = {}", p.h_stage1)),
             ("h_stage3", p.h_stage3, p.h_stage3 >= p.h_stage2, format!(">= h_stage2 = {}", p.h_stage2)),
@@ -186,6 +191,7 @@ impl RecoverTermParams {
             ("feet_distance_band[0]", lo, lo >= 0.0, ">= 0".into()),
             ("feet_distance_band[1]", hi, hi > lo, format!("> feet_distance_band[0] = {lo}")),
             ("feet_distance_margin", p.feet_distance_margin, p.feet_distance_margin >= 0.0, ">= 0".into()),
+            ("rise_speed_max", p.rise_speed_max, p.rise_speed_max >= 0.0, ">= 0".into()),
         ];
         for (field, v, holds, req) in rules {
             if !v.is_finite() || !holds {
@@ -365,6 +371,13 @@ pub fn terms(p: &RecoverTermParams) -> Vec<TermEntry> {
         // Project terms after the table (scale 0: off unless a preset or `recover.scales`
         // sets them).
         TermEntry::new(PostFallAfterStanding, 0.0, PostTask),
+        TermEntry::new(
+            StyleRiseSpeed {
+                max: p.rise_speed_max,
+            },
+            0.0,
+            Style,
+        ),
     ]
 }
 
@@ -435,7 +448,7 @@ mod tests {
     ];
 
     /// Terms this project adds after the table, in order.
-    const PROJECT_TERMS: [&str; 1] = ["post_fall_after_standing"];
+    const PROJECT_TERMS: [&str; 2] = ["post_fall_after_standing", "style_rise_speed"];
 
     #[test]
     fn terms_match_the_paper_table_in_order() {

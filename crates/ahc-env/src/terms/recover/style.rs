@@ -151,6 +151,27 @@ impl Term for StyleAngVelXy {
     }
 }
 
+/// `relu(v^world_z - max)^2` [m^2/s^2]: the base rising faster than `max` (a project term).
+///
+/// Why: the rising teachers reach standing at 1.5-2.2 m/s upward (base speed when the head
+/// first passes 1 m, `recover_probe`), fly off their feet and fall again; a person stands up at
+/// well under 1 m/s. Falling (negative speed) is not this term's business.
+#[derive(Clone, Copy, Debug)]
+pub struct StyleRiseSpeed {
+    /// Upward base speed that is free [m/s].
+    pub max: f64,
+}
+
+impl Term for StyleRiseSpeed {
+    fn name(&self) -> &'static str {
+        "style_rise_speed"
+    }
+    fn value(&self, ctx: &StepContext<'_>) -> f64 {
+        let excess = (ctx.s.base_lin_vel_world[2] - self.max).max(0.0);
+        excess * excess
+    }
+}
+
 /// `exp(-2 max(|p^xy_base - mean_feet p^xy_foot|^2, min_sq)) [* I(h_base > gate)]`, world frame.
 #[derive(Clone, Copy, Debug)]
 pub struct StyleFootDisplacement {
@@ -197,6 +218,21 @@ mod tests {
         // And one yaw past 1.4: the yaw pair fires too -> 2.
         f.s.q[8] = -1.5;
         assert_eq!(t.value(&f.ctx()), 2.0);
+    }
+
+    #[test]
+    fn rise_speed_pays_the_square_of_the_excess_upward_speed() {
+        let t = StyleRiseSpeed { max: 0.5 };
+        let mut f = Fixture::standing();
+        // Upward 1.5 m/s in the world frame: (1.5 - 0.5)^2 = 1; the base-frame velocity and
+        // the horizontal speed do not count.
+        f.s.base_lin_vel_world = [3.0, -2.0, 1.5];
+        f.s.base_lin_vel = [0.0, 0.0, 9.0];
+        assert!((t.value(&f.ctx()) - 1.0).abs() < EPS);
+        f.s.base_lin_vel_world[2] = 0.5;
+        assert_eq!(t.value(&f.ctx()), 0.0);
+        f.s.base_lin_vel_world[2] = -3.0;
+        assert_eq!(t.value(&f.ctx()), 0.0, "falling is not rising");
     }
 
     #[test]
