@@ -15,6 +15,7 @@
 //! - [`run_setup`]: creating or reopening a run directory (shared by every stage).
 //! - [`student`]: the MoE student actor (proprioception only).
 //! - [`tensors`]: slices in and out of tensors.
+//! - [`update_floor`]: the matrix products of a teacher's update alone (`ahc bench learn`).
 
 pub mod amp;
 pub mod distill;
@@ -32,6 +33,7 @@ pub mod teacher_ac;
 pub mod teacher_policy;
 pub mod teacher_run;
 pub mod tensors;
+pub mod update_floor;
 pub mod warm_start;
 
 /// The seed of one network's initial weights (`"teacher"`, `"student"`, `"discriminator"`),

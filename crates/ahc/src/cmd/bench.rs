@@ -79,6 +79,15 @@ struct LearnReport {
     update_seconds: f64,
     /// update / (collection + update) (target: <= 0.35).
     update_share: f64,
+    /// Arithmetic of one iteration's update (the networks' products, forward and backward,
+    /// every epoch) [GFLOP], and the rate the measured update reached with it [GFLOP/s].
+    update_gflop: f64,
+    update_gflop_per_second: f64,
+    /// The same products alone, timed bare on one thread per update shard [s per iteration]:
+    /// the floor of the update at these network sizes.
+    products_floor_seconds: f64,
+    /// products_floor_seconds / update_seconds: how near the update runs to its floor.
+    floor_ratio: f64,
     /// The learning metric's mean over the first and the last 10 % of iterations.
     metric: String,
     metric_start: f64,
@@ -109,6 +118,27 @@ pub(crate) fn physics_only_rate(
         steps += 1;
     }
     Ok((steps * num_envs) as f64 / t0.elapsed().as_secs_f64())
+}
+
+/// One iteration's update arithmetic [GFLOP] and its products' floor [s]: the products of one
+/// shard's rows timed on this thread, times the minibatch steps (shards run side by side).
+fn update_floor(cfg: &ahc_train::teacher_run::TrainConfig) -> Result<(f64, f64)> {
+    use ahc_train::update_floor::{flop_per_sample, products_seconds, teacher_layers};
+    let env = ahc_env::VecEnv::new(cfg.env.clone(), 1, 1, 0)?;
+    let (d, p) = (env.obs_dim(), env.privileged_dim());
+    let layers = teacher_layers(
+        &cfg.net,
+        env.history_len() * d,
+        d + p,
+        d + p,
+        NUM_JOINTS,
+        env.num_groups(),
+    );
+    let samples = cfg.num_envs * cfg.ppo.steps_per_env;
+    let steps = cfg.ppo.epochs * cfg.ppo.minibatches;
+    let rows = (samples / cfg.ppo.minibatches.max(1) / cfg.update_shards.max(1)).max(1);
+    let gflop = flop_per_sample(&layers) * (samples * cfg.ppo.epochs) as f64 / 1e9;
+    Ok((gflop, products_seconds(&layers, rows, 3) * steps as f64))
 }
 
 fn median(v: &[f64]) -> f64 {
@@ -143,6 +173,7 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
     let cfg = apply_overrides(&TrainConfig::preset(task, Preset::Cpu), &sets)
         .map_err(|e| anyhow::anyhow!(e))?;
     let (env_cfg, num_envs, threads) = (cfg.env.clone(), cfg.num_envs, cfg.threads);
+    let cfg_for_floor = cfg.clone();
     let steps_per_env = cfg.ppo.steps_per_env;
     let out = a.out.unwrap_or_else(|| {
         let t = std::time::SystemTime::now()
@@ -197,6 +228,7 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
         a.floor_seconds,
         2 * steps_per_env,
     )?;
+    let floor_update = update_floor(&cfg_for_floor)?;
     let r = LearnReport {
         task: format!("{task:?}").to_lowercase(),
         cores: std::thread::available_parallelism().map_or(1, usize::from),
@@ -210,6 +242,10 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
         inference_seconds: inf,
         update_seconds: upd,
         update_share: upd / (sim + inf + upd),
+        update_gflop: floor_update.0,
+        update_gflop_per_second: floor_update.0 / upd,
+        products_floor_seconds: floor_update.1,
+        floor_ratio: floor_update.1 / upd,
         metric: key.into(),
         metric_start: start,
         metric_end: end,
@@ -231,6 +267,11 @@ fn bench_learn(a: LearnArgs) -> Result<()> {
         "  per iteration: simulation {sim:.2} s, inference {inf:.2} s, update {upd:.2} s \
          (update share {:.2}, target <= 0.35)",
         r.update_share
+    );
+    println!(
+        "  update arithmetic {:.0} GFLOP per iteration at {:.1} GFLOP/s; the bare products \
+         alone {:.2} s (floor ratio {:.2})",
+        r.update_gflop, r.update_gflop_per_second, r.products_floor_seconds, r.floor_ratio
     );
     println!("  {what}: {start:.3} (first 10 % of iterations) -> {end:.3} (last 10 %)");
     println!(
