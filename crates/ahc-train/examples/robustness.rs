@@ -4,8 +4,10 @@
 //! Prints the share of envs that survive the whole rollout, per case.
 //!
 //! ```sh
-//! cargo run --release -p ahc-train --example robustness -- RUN [LEVEL=1.0] [ENVS=32] [SECONDS=10]
+//! cargo run --release -p ahc-train --example robustness -- RUN [LEVEL=1.0] [ENVS=32] [SECONDS=10] [all]
 //! ```
+//!
+//! With `all` only the two ends: nothing randomized, and every term at the level.
 
 use std::path::PathBuf;
 
@@ -18,7 +20,7 @@ fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let run = PathBuf::from(
         args.first()
-            .ok_or("usage: robustness RUN [LEVEL] [ENVS] [SECONDS]")?,
+            .ok_or("usage: robustness RUN [LEVEL] [ENVS] [SECONDS] [all]")?,
     );
     let num = |i: usize, d: f64| -> Result<f64, String> {
         args.get(i).map_or(Ok(d), |s| {
@@ -56,7 +58,11 @@ fn main() -> Result<(), String> {
     );
     println!("{:<20} {:>8}", "randomized", "survived");
     println!("{:<20} {:>8.3}", "nothing", survive(&|_| {})?);
+    let only_ends = args.get(4).is_some_and(|a| a == "all");
     for (term, _) in RandomizationConfig::default().terms() {
+        if only_ends {
+            break;
+        }
         let share = survive(&|r| {
             for (name, u) in r.terms_mut() {
                 u.enabled = name == term;
