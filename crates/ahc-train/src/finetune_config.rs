@@ -122,8 +122,11 @@ impl FinetuneConfig {
             Preset::Paper => ("paper", 4096, 5000, 5),
             Preset::Cpu => ("cpu", 64, 100, 3),
         };
+        // Every worker must take the same minibatch steps (each one exchanges gradients):
+        // no rate adapted to a worker's own KL, and no early stop on it (`max_kl`).
         let ppo = PpoConfig {
             adaptive_lr: false,
+            max_kl: 0.0,
             ..r.ppo.clone()
         };
         Ok(Self {
@@ -163,6 +166,14 @@ impl FinetuneConfig {
                     .into(),
             );
         }
+        if self.ppo.max_kl > 0.0 {
+            return Err(format!(
+                "ppo.max_kl = {} must be 0 for fine-tuning: a worker that stopped its \
+                 iteration on its own KL would leave the others waiting in the gradient \
+                 exchange",
+                self.ppo.max_kl
+            ));
+        }
         if self.envs_per_task == 0 || self.iterations == 0 || self.checkpoint_every == 0 {
             return Err("envs_per_task, iterations and checkpoint_every must be >= 1".into());
         }
@@ -180,5 +191,32 @@ impl FinetuneConfig {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shipped recovery teacher trains with `max_kl = 0.5`; fine-tuning from it must not
+    /// stop one worker's iteration on that worker's KL (the other worker then waited in a
+    /// gradient exchange while this one gathered metrics: "ranks called different operations").
+    #[test]
+    fn fine_tuning_takes_every_minibatch_step_on_every_worker() {
+        let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../policies");
+        let (walk, recover) = (root.join("walk-teacher"), root.join("recover-in-training"));
+        let r: TrainConfig = read_config(&recover).unwrap();
+        assert!(r.ppo.max_kl > 0.0, "the case this test is about");
+        let d = DistillConfig::preset(Preset::Cpu, &walk, &recover).unwrap();
+        let dir = std::env::temp_dir().join(format!("ahc-ft-cfg-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("config.toml"), toml::to_string(&d).unwrap()).unwrap();
+        let mut cfg = FinetuneConfig::preset(Preset::Cpu, &dir).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_eq!((cfg.ppo.max_kl, cfg.ppo.adaptive_lr), (0.0, false));
+        cfg.validate().unwrap();
+        cfg.ppo.max_kl = 0.5;
+        let err = cfg.validate().unwrap_err();
+        assert!(err.contains("ppo.max_kl = 0.5"), "{err}");
     }
 }
