@@ -611,10 +611,7 @@ impl Slot {
     /// randomized model copy included.
     pub fn restore(&mut self, sh: &Shared, s: SlotSnapshot) -> Result<(), String> {
         self.fits(&s)?;
-        match &s.randomization {
-            Some(r) => self.install_model(sh, r),
-            None => return Err("no episode randomization (saved before a reset?)".into()),
-        }
+        self.install_model(sh, s.randomization.as_ref().expect("`fits` checked it"));
         self.sim.restore(&s.sim).map_err(|e| e.to_string())?;
         self.rng = s.rng;
         self.command = s.command;
