@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::command::CommandConfig;
 use crate::error::EnvError;
 use crate::eval_scene::EvalSceneConfig;
+use crate::level_curriculum::LevelRule;
 use crate::obs::{ObsNoise, ObsScales};
 use crate::randomization::RandomizationConfig;
 use crate::terms::recover::RecoverTermParams;
@@ -212,6 +213,67 @@ fn whole_clip() -> [f64; 2] {
     [0.0, 1.0]
 }
 
+/// A reverse curriculum of the clip starts (a project addition, neither HoST nor the paper has
+/// it): they begin near the top of the way up and reach further down as the policy succeeds
+/// from them. A level in [0, 1] sets the phases drawn to the top `level` of
+/// `recover.clip_start_phase` ([`RecoverConfig::clip_phase_range`]: level 1 is the configured
+/// range, 0 its upper end only). The level moves by the [`LevelRule`] after each window of
+/// `num_envs` finished clip starts (the first, shortened episodes left out), judged by the
+/// evaluation's rule (up at the time-out, no fall from standing on the way); it is saved with
+/// every checkpoint and logged as `curriculum/clip_start_phase_low`.
+///
+/// Why: starts along the last 40 % of the clips (`clip_start_phase = [0.6, 1.0]`) taught
+/// recovering from half of them within 5.4e6 env steps and gave the first fallen-start
+/// successes, none from the lower phases (docs/results, session 15); the curriculum moves the
+/// starts down as that part is learned instead of a fixed range. The default shares bracket
+/// that run's training success from its starts (26-52 % per 20 iterations over 300-500, with
+/// exploration noise).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClipCurriculum {
+    pub enabled: bool,
+    /// Level at the start of training, in [0, 1].
+    pub initial_level: f64,
+    /// Change of the level per window.
+    pub step: f64,
+    /// Success share of a window that reaches further down the clips.
+    pub up_share: f64,
+    /// Success share of a window below which the starts move back up.
+    pub down_share: f64,
+}
+
+impl Default for ClipCurriculum {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            initial_level: 0.25,
+            step: 0.05,
+            up_share: 0.35,
+            down_share: 0.15,
+        }
+    }
+}
+
+impl ClipCurriculum {
+    /// The level training starts at: `initial_level` when on, 1 (the configured range) when off.
+    pub fn start_level(&self) -> f64 {
+        if self.enabled {
+            self.initial_level
+        } else {
+            1.0
+        }
+    }
+
+    /// How a window moves the level ([`LevelRule`]).
+    pub fn rule(&self) -> LevelRule {
+        LevelRule {
+            step: self.step,
+            up_share: self.up_share,
+            down_share: self.down_share,
+        }
+    }
+}
+
 /// Settings of the recovery task (HoST's set-up).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -260,6 +322,9 @@ pub struct RecoverConfig {
     /// 1: standing; default the whole clip).
     #[serde(default = "whole_clip")]
     pub clip_start_phase: [f64; 2],
+    /// The clip starts' reverse curriculum over `clip_start_phase` (off by default).
+    #[serde(default)]
+    pub clip_curriculum: ClipCurriculum,
     /// Termination: any joint faster than this [rad/s] (HoST: 300).
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
@@ -298,12 +363,22 @@ impl Default for RecoverConfig {
             standing_start_crouch: 0.0,
             clip_start_share: 0.0,
             clip_start_phase: whole_clip(),
+            clip_curriculum: ClipCurriculum::default(),
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
             terminate_fall_after_standing: false,
             fall_base_height: 0.5,
             force_curriculum: ForceCurriculum::default(),
         }
+    }
+}
+
+impl RecoverConfig {
+    /// The phases the clip starts draw from at the clip curriculum's `level`: the top `level`
+    /// of `clip_start_phase`, `[hi - level * (hi - lo), hi]` (level 1: the configured range).
+    pub fn clip_phase_range(&self, level: f64) -> [f64; 2] {
+        let [lo, hi] = self.clip_start_phase;
+        [hi - level * (hi - lo), hi]
     }
 }
 
@@ -527,6 +602,16 @@ impl EnvConfig {
                 "recover.clip_start_phase",
                 format!("{:?}", r.clip_start_phase),
                 "must be [lo, hi] with 0 <= lo <= hi <= 1",
+            ));
+        }
+        let cc = &r.clip_curriculum;
+        cc.rule()
+            .validate("recover.clip_curriculum", cc.initial_level)?;
+        if cc.enabled && r.clip_start_share <= 0.0 {
+            return Err(EnvError::config(
+                "recover.clip_curriculum.enabled",
+                true,
+                "needs clip starts (recover.clip_start_share > 0)",
             ));
         }
         if !(r.fall_base_height > 0.0 && r.fall_base_height < r.terms.head_height_min) {

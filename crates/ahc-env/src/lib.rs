@@ -8,7 +8,9 @@
 //!   episode per env, forward speed command fixed per episode).
 //! - [`obs`]: the 69-dim proprioception and the privileged observation; [`history`]: the
 //!   10-step history.
-//! - [`command`]: velocity commands; [`randomization`]: the paper's 12 randomization terms.
+//! - [`command`]: velocity commands; [`randomization`]: the paper's 12 randomization terms;
+//!   [`level_curriculum`]: the success-driven level both the randomization curriculum and the
+//!   clip starts' phase curriculum move.
 //! - [`context`]: what a reward term sees ([`StepContext`]); [`term`]: the [`Term`] trait;
 //!   [`terms`]: the paper's walking and recovery terms; [`term_set`]: a task's terms after
 //!   config, grouped.
@@ -19,6 +21,7 @@ pub mod context;
 pub mod error;
 pub mod eval_scene;
 pub mod history;
+pub mod level_curriculum;
 pub mod obs;
 pub mod randomization;
 pub mod slot;

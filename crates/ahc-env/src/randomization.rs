@@ -12,6 +12,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::EnvError;
+use crate::level_curriculum::LevelRule;
 
 /// One randomized quantity: on/off and its uniform range.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -89,37 +90,23 @@ impl RandomizationCurriculum {
         }
     }
 
-    /// The level after a window in which `share` of the episodes succeeded.
-    pub fn next_level(&self, level: f64, share: f64) -> f64 {
-        if share >= self.up_share {
-            (level + self.step).min(1.0)
-        } else if share < self.down_share {
-            (level - self.step).max(0.0)
-        } else {
-            level
+    /// How a window moves the level ([`LevelRule`]).
+    pub fn rule(&self) -> LevelRule {
+        LevelRule {
+            step: self.step,
+            up_share: self.up_share,
+            down_share: self.down_share,
         }
     }
 
+    /// The level after a window in which `share` of the episodes succeeded.
+    pub fn next_level(&self, level: f64, share: f64) -> f64 {
+        self.rule().next_level(level, share)
+    }
+
     fn validate(&self) -> Result<(), EnvError> {
-        let unit = |v: f64| (0.0..=1.0).contains(&v);
-        for (field, v) in [
-            ("randomization.curriculum.initial_level", self.initial_level),
-            ("randomization.curriculum.step", self.step),
-            ("randomization.curriculum.up_share", self.up_share),
-            ("randomization.curriculum.down_share", self.down_share),
-        ] {
-            if !unit(v) {
-                return Err(EnvError::config(field, v, "must lie in [0, 1]"));
-            }
-        }
-        if self.down_share > self.up_share {
-            return Err(EnvError::config(
-                "randomization.curriculum.down_share",
-                self.down_share,
-                "must not exceed up_share",
-            ));
-        }
-        Ok(())
+        self.rule()
+            .validate("randomization.curriculum", self.initial_level)
     }
 }
 

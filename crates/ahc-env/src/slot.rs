@@ -146,6 +146,25 @@ impl FinishedEpisode {
     }
 }
 
+/// The curricula's levels a reset draws with (the VecEnv's, each in [0, 1]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Levels {
+    /// Share of each randomization range's width ([`crate::randomization::Uniform::sample`]).
+    pub randomization: f64,
+    /// The clip starts' phase level ([`crate::config::RecoverConfig::clip_phase_range`]).
+    pub clip_phase: f64,
+}
+
+impl Levels {
+    /// Where training starts (each curriculum's start level; 1 for one that is off).
+    pub fn start(cfg: &EnvConfig) -> Self {
+        Self {
+            randomization: cfg.randomization.curriculum.start_level(),
+            clip_phase: cfg.recover.clip_curriculum.start_level(),
+        }
+    }
+}
+
 /// What the VecEnv shares with every slot (read-only).
 pub struct Shared {
     pub cfg: EnvConfig,
@@ -315,7 +334,7 @@ impl Slot {
             first_fall_step: None,
             halted: false,
         };
-        slot.reset(sh, sh.cfg.randomization.curriculum.start_level());
+        slot.reset(sh, Levels::start(&sh.cfg));
         if sh.cfg.random_initial_episode_length {
             // legged_gym's `init_at_random_ep_len`: the envs' first episodes end at random
             // times, so the batch holds every phase of an episode instead of one slice.
@@ -348,17 +367,18 @@ impl Slot {
     }
 
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
-    /// (prone as `recover.prone_share` draws) at a phase drawn in `recover.clip_start_phase`, at
+    /// (prone as `recover.prone_share` draws) at a phase drawn in `recover.clip_start_phase` as
+    /// the clip curriculum's `clip_level` narrows it ([`RecoverConfig::clip_phase_range`]), at
     /// rest, its lowest point just above the ground (one forward pass; on a height field the
     /// contact depth is along the surface normal, so slopes leave it a little off).
-    fn clip_state(&mut self, sh: &Shared, yaw_q: [f64; 4]) -> ResetState {
+    fn clip_state(&mut self, sh: &Shared, yaw_q: [f64; 4], clip_level: f64) -> ResetState {
         let r = &sh.cfg.recover;
         let clips = sh
             .stand_ups
             .as_ref()
             .expect("built when clip_start_share > 0");
         let clip = &clips[usize::from(self.rng.random::<f64>() < r.prone_share)];
-        let [lo, hi] = r.clip_start_phase;
+        let [lo, hi] = r.clip_phase_range(clip_level);
         let t = (lo + self.rng.random::<f64>() * (hi - lo)) * clip.duration();
         let mut s = ResetState {
             base_pos: [
@@ -412,16 +432,17 @@ impl Slot {
         (cfg.episode_length() / cfg.sim.policy_dt() - 1e-9).ceil() as usize
     }
 
-    /// Starts a new episode at `self.origin`: new randomization (each range at `level` of its
-    /// width, the VecEnv's curriculum), new start state, fresh history.
-    pub fn reset(&mut self, sh: &Shared, level: f64) {
+    /// Starts a new episode at `self.origin`: new randomization (each range at
+    /// `levels.randomization` of its width, the VecEnv's curriculum), new start state (clip
+    /// starts at `levels.clip_phase`), fresh history.
+    pub fn reset(&mut self, sh: &Shared, levels: Levels) {
         let cfg = &sh.cfg;
         let r = cfg.randomization.sample(
             &mut self.rng,
             &sh.g1.layout,
             cfg.sim.foot_friction,
             cfg.sim.dt,
-            level,
+            levels.randomization,
         );
         let (kp, kd) = cfg.sim.gains.per_joint();
         for i in 0..NUM_JOINTS {
@@ -460,7 +481,7 @@ impl Slot {
             TaskKind::Recover => self.draw_start(sh),
         };
         let start = if kind == Start::Clip {
-            self.clip_state(sh, yaw_q)
+            self.clip_state(sh, yaw_q, levels.clip_phase)
         } else if kind == Start::Standing {
             let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
             s.base_pos[2] = ground + cfg.sim.standing_height;

@@ -33,8 +33,11 @@ use serde::{Deserialize, Serialize};
 use crate::config::{EnvConfig, ForceRule, SceneKind, TaskKind};
 use crate::context::RobotInfo;
 use crate::error::EnvError;
+use crate::level_curriculum::LevelWindow;
 use crate::obs::{PRIVILEGED_DIM, PROPRIO_DIM};
-use crate::slot::{EpisodeEnd, Failure, FinishedEpisode, Shared, Slot, SlotSnapshot, Start};
+use crate::slot::{
+    EpisodeEnd, Failure, FinishedEpisode, Levels, Shared, Slot, SlotSnapshot, Start,
+};
 use crate::term_set::TermSet;
 
 /// Means over the episodes that finished since the last drain.
@@ -109,6 +112,12 @@ pub struct CurriculumState {
     /// (every env then keeps `sim.action_scale`).
     #[serde(default)]
     pub action_scales: Vec<f64>,
+    /// The clip starts' phase level ([`ClipCurriculum`]); None when that curriculum is off
+    /// and in files written before it.
+    ///
+    /// [`ClipCurriculum`]: crate::config::ClipCurriculum
+    #[serde(default)]
+    pub clip_phase_level: Option<f64>,
 }
 
 /// Everything of a [`VecEnv`] that changes while it runs, taken between steps with no
@@ -121,6 +130,9 @@ pub struct EnvSnapshot {
     randomization_level: f64,
     window: (usize, usize),
     steps: u64,
+    /// The clip curriculum's level and window (None in states written before it).
+    #[serde(default)]
+    clip_phase: Option<LevelWindow>,
 }
 
 /// N environments of one task.
@@ -138,9 +150,10 @@ pub struct VecEnv {
     pub terminated: Vec<bool>,
     pub truncated: Vec<bool>,
     finished: Vec<FinishedEpisode>,
-    randomization_level: f64,
-    /// Successes and episodes of the randomization curriculum's current window.
-    window: (usize, usize),
+    /// The randomization curriculum's level and window.
+    randomization: LevelWindow,
+    /// The clip starts' phase curriculum's level and window (level 1 when it is off).
+    clip_phase: LevelWindow,
     steps: u64,
     /// The force curriculum's starting force [N] (0 without it): the cap of
     /// [`ForceRule::Recovered`].
@@ -225,7 +238,7 @@ impl VecEnv {
         } else {
             0.0
         };
-        let randomization_level = cfg.randomization.curriculum.start_level();
+        let levels = Levels::start(&cfg);
         let stand_ups =
             (cfg.task == TaskKind::Recover && cfg.recover.clip_start_share > 0.0).then(|| {
                 let hz = 1.0 / cfg.sim.policy_dt();
@@ -287,8 +300,8 @@ impl VecEnv {
             terminated: vec![false; num_envs],
             truncated: vec![false; num_envs],
             finished: Vec::new(),
-            randomization_level,
-            window: (0, 0),
+            randomization: LevelWindow::new(levels.randomization),
+            clip_phase: LevelWindow::new(levels.clip_phase),
             steps: 0,
             initial_lift_force: lift_force,
         };
@@ -473,7 +486,7 @@ impl VecEnv {
 
     /// Resets every env (new episodes).
     pub fn reset_all(&mut self) {
-        let (sh, level) = (&self.shared, self.randomization_level);
+        let (sh, level) = (&self.shared, self.levels());
         match &self.pool {
             Some(p) => p.install(|| self.slots.par_iter_mut().for_each(|s| s.reset(sh, level))),
             None => self.slots.iter_mut().for_each(|s| s.reset(sh, level)),
@@ -584,12 +597,12 @@ impl VecEnv {
                 }
             }
         }
-        self.update_randomization_level(&judged);
+        self.update_levels(&judged, &done);
         for &i in &done {
             let ep = self.slots[i].finished.clone().expect("done");
             self.finished.push(ep);
         }
-        let (sh, level) = (&self.shared, self.randomization_level);
+        let (sh, level) = (&self.shared, self.levels());
         let reset = |s: &mut Slot| {
             if s.finished.is_some() {
                 s.reset(sh, level);
@@ -601,28 +614,37 @@ impl VecEnv {
         }
     }
 
-    /// The randomization curriculum: counts the finished episodes `done` (no standing starts)
-    /// into the window and moves the level when the window is full ([`RandomizationCurriculum`]).
-    ///
-    /// [`RandomizationCurriculum`]: crate::randomization::RandomizationCurriculum
-    fn update_randomization_level(&mut self, done: &[usize]) {
+    /// The levels the next resets draw with.
+    fn levels(&self) -> Levels {
+        Levels {
+            randomization: self.randomization.level,
+            clip_phase: self.clip_phase.level,
+        }
+    }
+
+    /// The success-driven curricula ([`crate::level_curriculum`]): the randomization level
+    /// counts the `judged` episodes (fallen starts), the clip phase level the clip starts among
+    /// `done`; first, shortened episodes count for neither. A window is `num_envs` episodes.
+    fn update_levels(&mut self, judged: &[usize], done: &[usize]) {
         let cfg = &self.shared.cfg;
-        let cur = &cfg.randomization.curriculum;
-        if !cur.enabled {
-            return;
-        }
-        for &i in done {
-            let ep = self.slots[i].finished.as_ref().expect("done");
-            if ep.shortened {
-                continue;
+        let len = self.slots.len();
+        let counted = |ids: &[usize]| -> Vec<FinishedEpisode> {
+            ids.iter()
+                .map(|&i| self.slots[i].finished.clone().expect("done"))
+                .filter(|e| !e.shortened)
+                .collect()
+        };
+        let (rand, clip) = (&cfg.randomization.curriculum, &cfg.recover.clip_curriculum);
+        if rand.enabled {
+            for ep in counted(judged) {
+                self.randomization
+                    .record(&rand.rule(), ep.succeeded(cfg.task), len);
             }
-            self.window.0 += usize::from(ep.succeeded(cfg.task));
-            self.window.1 += 1;
         }
-        if self.window.1 >= self.slots.len() {
-            let share = self.window.0 as f64 / self.window.1 as f64;
-            self.randomization_level = cur.next_level(self.randomization_level, share);
-            self.window = (0, 0);
+        if cfg.task == TaskKind::Recover && clip.enabled {
+            for ep in counted(done).iter().filter(|e| e.start == Start::Clip) {
+                self.clip_phase.record(&clip.rule(), ep.recovered(), len);
+            }
         }
     }
 
@@ -648,9 +670,10 @@ impl VecEnv {
         Ok(EnvSnapshot {
             slots: self.slots.iter().map(Slot::snapshot).collect(),
             terrain: self.curriculum.clone(),
-            randomization_level: self.randomization_level,
-            window: self.window,
+            randomization_level: self.randomization.level,
+            window: (self.randomization.successes, self.randomization.episodes),
             steps: self.steps,
+            clip_phase: Some(self.clip_phase),
         })
     }
 
@@ -682,8 +705,17 @@ impl VecEnv {
                 .map_err(|e| EnvError::Argument(format!("saved env state of env {i}: {e}")))?;
         }
         self.curriculum = s.terrain;
-        self.randomization_level = s.randomization_level;
-        self.window = s.window;
+        self.randomization = LevelWindow {
+            level: s.randomization_level,
+            successes: s.window.0,
+            episodes: s.window.1,
+        };
+        // A state from before the clip curriculum, or of a run that had it off, starts it
+        // at its configured level.
+        self.clip_phase = match s.clip_phase {
+            Some(w) if self.shared.cfg.recover.clip_curriculum.enabled => w,
+            _ => LevelWindow::new(self.shared.cfg.recover.clip_curriculum.start_level()),
+        };
         self.steps = s.steps;
         self.gather();
         Ok(())
@@ -699,11 +731,18 @@ impl VecEnv {
     pub fn curriculum_state(&self) -> CurriculumState {
         let action_scales = self.action_scales();
         CurriculumState {
-            randomization_level: self.randomization_level,
+            randomization_level: self.randomization.level,
             lift_force: self.lift_force(),
             lift_forces: self.slots.iter().map(|s| s.lift_force).collect(),
             action_scale: Some(action_scales.iter().sum::<f64>() / action_scales.len() as f64),
             action_scales,
+            clip_phase_level: self
+                .shared
+                .cfg
+                .recover
+                .clip_curriculum
+                .enabled
+                .then_some(self.clip_phase.level),
         }
     }
 
@@ -740,8 +779,20 @@ impl VecEnv {
                 state.action_scales.len()
             )));
         }
+        if let Some(l) = state.clip_phase_level
+            && !(0.0..=1.0).contains(&l)
+        {
+            return Err(EnvError::Argument(format!(
+                "curriculum state: clip_phase_level {l} must lie in [0, 1]"
+            )));
+        }
         if self.shared.cfg.randomization.curriculum.enabled {
-            self.randomization_level = state.randomization_level;
+            self.randomization = LevelWindow::new(state.randomization_level);
+        }
+        if let Some(l) = state.clip_phase_level
+            && self.shared.cfg.recover.clip_curriculum.enabled
+        {
+            self.clip_phase = LevelWindow::new(l);
         }
         let cfg = &self.shared.cfg;
         if cfg.task == TaskKind::Recover && cfg.recover.force_curriculum.enabled {

@@ -1,5 +1,6 @@
 //! The training-time schedules of the env (issue 13): random initial episode lengths, the
-//! randomization curriculum, its state for checkpoints, and the group weights' one source.
+//! randomization curriculum, the clip starts' phase curriculum, their state for checkpoints,
+//! and the group weights' one source.
 
 use ahc_env::randomization::{RandomizationConfig, RandomizationCurriculum, Uniform};
 use ahc_env::vec_env::CurriculumState;
@@ -136,6 +137,7 @@ fn the_level_rises_while_episodes_succeed_and_the_ranges_follow_it() {
                 lift_forces: vec![],
                 action_scale: None,
                 action_scales: vec![],
+                clip_phase_level: None,
             })
             .is_err()
     );
@@ -146,6 +148,7 @@ fn the_level_rises_while_episodes_succeed_and_the_ranges_follow_it() {
             lift_forces: vec![10.0; n + 1],
             action_scale: None,
             action_scales: vec![],
+            clip_phase_level: None,
         })
         .unwrap_err()
         .to_string();
@@ -165,4 +168,83 @@ fn the_recovery_group_weights_come_from_the_env_config() {
     assert!((w[reg] - 0.1).abs() < 1e-6);
     let walk = VecEnv::new(EnvConfig::for_task(TaskKind::Walk), 1, 1, 0).unwrap();
     assert_eq!(walk.group_weights(), vec![1.0]);
+}
+
+/// A recovery env of clip starts only, from the lower half of the clips (no robot is up
+/// 0.2 s later), episodes of 0.2 s, the clip curriculum on at level 0.5.
+fn clip_starts(up_share: f64, down_share: f64) -> EnvConfig {
+    let mut cfg = EnvConfig::for_task(TaskKind::Recover);
+    cfg.recover.episode_length = 0.2; // 10 policy steps
+    cfg.recover.unactuated = 0.0;
+    cfg.randomization.set_all(false);
+    cfg.obs_noise.enabled = false;
+    cfg.recover.force_curriculum.enabled = false;
+    cfg.recover.clip_start_share = 1.0;
+    cfg.recover.clip_start_phase = [0.0, 0.5];
+    let c = &mut cfg.recover.clip_curriculum;
+    (c.enabled, c.initial_level, c.step) = (true, 0.5, 0.1);
+    (c.up_share, c.down_share) = (up_share, down_share);
+    cfg
+}
+
+#[test]
+fn the_clip_starts_reach_down_the_clips_as_they_succeed_and_back_up_as_they_fail() {
+    let n = 8;
+    let actions = vec![0.0f32; n * NUM_JOINTS];
+    let level = |env: &VecEnv| env.curriculum_state().clip_phase_level.unwrap();
+    // No robot recovers in 0.2 s: with down_share 1 each window (n clip starts) narrows the
+    // starts toward the top of the range; with up_share 0 each one widens them.
+    for (up, down, after) in [(1.0, 1.0, 0.3), (0.0, 0.0, 0.7)] {
+        let mut env = VecEnv::new(clip_starts(up, down), n, 1, 4).unwrap();
+        assert_eq!(level(&env), 0.5);
+        for _ in 0..19 {
+            env.step(&actions).unwrap();
+        }
+        // Only one window has ended (n episodes at step 10, the next at step 20).
+        assert!((level(&env) - (0.5 + (after - 0.5) / 2.0)).abs() < 1e-9);
+        env.step(&actions).unwrap();
+        let ep = env.drain_episodes();
+        assert_eq!(
+            (ep.clip_starts, ep.count),
+            (2 * n, 0),
+            "clip starts are not judged"
+        );
+        assert!(
+            (level(&env) - after).abs() < 1e-9,
+            "{} != {after}",
+            level(&env)
+        );
+        // The level comes back with a checkpoint: the snapshot and the curriculum state.
+        let mut fresh = VecEnv::new(env.config().clone(), n, 1, 4).unwrap();
+        fresh.restore(env.snapshot().unwrap()).unwrap();
+        assert_eq!(fresh.curriculum_state(), env.curriculum_state());
+        let mut again = VecEnv::new(env.config().clone(), n, 1, 4).unwrap();
+        again.restore_curriculum(env.curriculum_state()).unwrap();
+        assert!((level(&again) - after).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn the_clip_phase_range_is_the_top_of_the_configured_one() {
+    let mut cfg = clip_starts(0.35, 0.15);
+    assert_eq!(cfg.recover.clip_phase_range(1.0), [0.0, 0.5]);
+    assert_eq!(cfg.recover.clip_phase_range(0.0), [0.5, 0.5]);
+    assert_eq!(cfg.recover.clip_phase_range(0.4), [0.3, 0.5]);
+    // Off: the configured range, and no level in the saved state.
+    cfg.recover.clip_curriculum.enabled = false;
+    assert_eq!(cfg.recover.clip_curriculum.start_level(), 1.0);
+    let env = VecEnv::new(cfg.clone(), 1, 1, 0).unwrap();
+    assert_eq!(env.curriculum_state().clip_phase_level, None);
+    // On without clip starts, or with a bad share: refused, naming the field.
+    cfg.recover.clip_curriculum.enabled = true;
+    cfg.recover.clip_start_share = 0.0;
+    let e = cfg.validate().unwrap_err().to_string();
+    assert!(e.contains("recover.clip_curriculum.enabled"), "{e}");
+    let mut bad = clip_starts(0.2, 0.4);
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("recover.clip_curriculum.down_share"), "{e}");
+    bad.recover.clip_curriculum.down_share = 0.1;
+    bad.recover.clip_curriculum.initial_level = -0.1;
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("recover.clip_curriculum.initial_level"), "{e}");
 }

@@ -420,11 +420,22 @@ pub fn train_until(
         row.insert("episode/divergences".into(), ep.divergences as f64);
         row.insert("episode/shortened".into(), ep.shortened as f64);
         let cur = env.inner.env.curriculum_state();
+        let recover = cfg.env.task == TaskKind::Recover;
         row.insert(
             "curriculum/randomization_level".into(),
             cur.randomization_level,
         );
         row.insert("curriculum/lift_force".into(), cur.lift_force);
+        // The lowest phase the clip starts draw from (NaN without clip starts).
+        let r = &cfg.env.recover;
+        row.insert(
+            "curriculum/clip_start_phase_low".into(),
+            if recover && r.clip_start_share > 0.0 {
+                r.clip_phase_range(cur.clip_phase_level.unwrap_or(1.0))[0]
+            } else {
+                f64::NAN
+            },
+        );
         row.insert(
             "curriculum/action_scale".into(),
             cur.action_scale.unwrap_or(f64::NAN),
@@ -432,7 +443,6 @@ pub fn train_until(
         row.insert("episode/stood_share".into(), nan(ep.stood_share));
         // What the recovery teacher does on its own: the envs whose force curriculum reached
         // 0 N, and the share of their episodes that stood (NaN when none ended, and for walk).
-        let recover = cfg.env.task == TaskKind::Recover;
         let zero = cur.lift_forces.iter().filter(|&&f| f == 0.0).count();
         row.insert(
             "curriculum/unassisted_env_share".into(),

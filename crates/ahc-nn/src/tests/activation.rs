@@ -1,8 +1,6 @@
 //! The activations, written from burn's fast ops, against their textbook formulas: values,
 //! autodiff gradients and `derivative`, at ordinary, zero and extreme inputs.
 
-use burn::prelude::*;
-
 use super::{assert_close, t1, vals};
 use crate::Activation;
 
@@ -13,7 +11,7 @@ fn textbook(act: Activation, z: f32) -> (f32, f32) {
     match act {
         Activation::Elu if z > 0.0 => (z, 1.0),
         Activation::Elu => (z.exp() - 1.0, z.exp()),
-        Activation::LeakyRelu { slope } if z > 0.0 => (z, 1.0),
+        Activation::LeakyRelu { .. } if z > 0.0 => (z, 1.0),
         Activation::LeakyRelu { slope } => (slope * z, slope),
         Activation::Tanh => (z.tanh(), 1.0 - z.tanh() * z.tanh()),
     }
