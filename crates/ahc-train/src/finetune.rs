@@ -360,6 +360,12 @@ fn worker(
             merged.insert("pcgrad/cos_after".into(), s.cos_after / k);
             merged.insert("pcgrad/projected_share".into(), s.projected as f64 / k);
             merged.insert("perf/exchange_seconds".into(), s.exchange_seconds);
+            merged.insert("perf/exchange_wait_seconds".into(), s.exchange_wait_seconds);
+            merged.insert("perf/exchange_step_seconds".into(), s.exchange_step_seconds);
+            merged.insert(
+                "perf/exchange_move_seconds".into(),
+                s.exchange_move_seconds(),
+            );
             merged.insert("perf/iteration_seconds".into(), t0.elapsed().as_secs_f64());
             metrics.log(it, &merged).map_err(|e| e.to_string())?;
             summary.cos_before = s.cos_before / k;

@@ -44,7 +44,36 @@ pub struct ExchangeStats {
     pub cos_before: f64,
     pub cos_after: f64,
     pub projected: usize,
+    /// Seconds in the gradient exchange (this worker's view), the sum of the three below.
     pub exchange_seconds: f64,
+    /// Of it, waiting for the other workers to reach the exchange with their gradients (a
+    /// barrier before the gather): the workers' imbalance, not the exchange's cost.
+    pub exchange_wait_seconds: f64,
+    /// Of it, combining the gradients (PCGrad) and the optimizer step on rank 0 (the other
+    /// ranks wait for it inside the broadcast).
+    pub exchange_step_seconds: f64,
+}
+
+/// The seconds of one exchanged step, by part ([`ExchangeStats`]).
+#[derive(Clone, Copy, Debug, Default)]
+struct StepSeconds {
+    total: f64,
+    wait: f64,
+    step: f64,
+}
+
+impl ExchangeStats {
+    fn add(&mut self, t: StepSeconds) {
+        self.exchange_seconds += t.total;
+        self.exchange_wait_seconds += t.wait;
+        self.exchange_step_seconds += t.step;
+    }
+
+    /// Seconds moving gradients and parameters between the workers (the exchange less the
+    /// waiting and the step).
+    pub fn exchange_move_seconds(&self) -> f64 {
+        (self.exchange_seconds - self.exchange_wait_seconds - self.exchange_step_seconds).max(0.0)
+    }
 }
 
 /// One worker's view of the shared actor and its own critics.
@@ -220,7 +249,7 @@ fn mean_of(all: Vec<Vec<f32>>) -> Vec<f32> {
 
 /// One optimizer step through the exchange: every rank's flat gradient of `module` goes to
 /// rank 0, `combine` makes one of them, rank 0 steps `optim` and broadcasts the parameters,
-/// which every other rank loads. Returns the seconds spent.
+/// which every other rank loads. Returns the seconds spent, by part.
 fn exchanged_step<M: Module>(
     ex: &mut dyn Exchange,
     optim: &mut ModuleOptimizer,
@@ -228,14 +257,19 @@ fn exchanged_step<M: Module>(
     module: M,
     mut grads: GradientsParams,
     combine: impl FnOnce(Vec<Vec<f32>>) -> Vec<f32>,
-) -> Result<(M, f64), String> {
+) -> Result<(M, StepSeconds), String> {
     let t0 = std::time::Instant::now();
     let flat = flat_grads(&module, &grads);
+    ex.barrier().map_err(|e| e.to_string())?;
+    let wait = t0.elapsed().as_secs_f64();
+    let mut step = 0.0;
     let (module, mut params) = match ex.gather(&flat).map_err(|e| e.to_string())? {
         Some(all) => {
+            let t = std::time::Instant::now();
             set_flat_grads(&module, &mut grads, &combine(all))?;
             let module = optim.step(lr, module, grads);
             let p = flat_params(&module);
+            step = t.elapsed().as_secs_f64();
             (module, p)
         }
         None => (module, vec![0.0f32; flat.len()]),
@@ -246,7 +280,8 @@ fn exchanged_step<M: Module>(
     } else {
         set_flat_params(module, &params)?
     };
-    Ok((module, t0.elapsed().as_secs_f64()))
+    let total = t0.elapsed().as_secs_f64();
+    Ok((module, StepSeconds { total, wait, step }))
 }
 
 impl ActorCritic for SharedAc {
@@ -318,7 +353,10 @@ impl ActorCritic for SharedAc {
         let (critics_before, actor_before) = (critics.clone(), actor.clone());
         let ex = self.exchange.as_mut();
         let critics = match self.critic_mode {
-            CriticMode::Behavior => Ok((self.critic_optim.step(lr, critics, g_critic), 0.0)),
+            CriticMode::Behavior => Ok((
+                self.critic_optim.step(lr, critics, g_critic),
+                StepSeconds::default(),
+            )),
             CriticMode::Shared => {
                 exchanged_step(ex, &mut self.critic_optim, lr, critics, g_critic, mean_of)
             }
@@ -334,11 +372,11 @@ impl ActorCritic for SharedAc {
             |all| combine_tasks(all, tasks, mode, rng, st),
         );
         let critics = critics.map(|(m, s)| {
-            self.stats.exchange_seconds += s;
+            self.stats.add(s);
             m
         });
         let actor = actor.map(|(m, s)| {
-            self.stats.exchange_seconds += s;
+            self.stats.add(s);
             m
         });
         match (critics, actor) {

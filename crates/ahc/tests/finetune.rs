@@ -95,6 +95,9 @@ fn threads_and_mpi_agree_and_a_killed_run_resumes() {
         "walk/terrain/level",
         "recover/terrain/level",
         "perf/exchange_seconds",
+        "perf/exchange_wait_seconds",
+        "perf/exchange_step_seconds",
+        "perf/exchange_move_seconds",
     ] {
         assert!(
             header.split(',').any(|h| h == col),
@@ -110,6 +113,29 @@ fn threads_and_mpi_agree_and_a_killed_run_resumes() {
     for l in csv.lines().skip(1) {
         let v: f64 = l.split(',').nth(c).unwrap().parse().unwrap();
         assert!(v.abs() < 0.999 && v.is_finite(), "cos {v}");
+    }
+    // The exchange's parts add up to it, and the main worker's optimizer steps take time.
+    let col = |name: &str| header.split(',').position(|h| h == name).unwrap();
+    for l in csv.lines().skip(1) {
+        let v: Vec<f64> = l
+            .split(',')
+            .map(|x| x.parse().unwrap_or(f64::NAN))
+            .collect();
+        let [total, wait, step, moving] = [
+            "perf/exchange_seconds",
+            "perf/exchange_wait_seconds",
+            "perf/exchange_step_seconds",
+            "perf/exchange_move_seconds",
+        ]
+        .map(|c| v[col(c)]);
+        assert!(
+            wait >= 0.0 && step > 0.0 && moving >= 0.0,
+            "{wait} {step} {moving}"
+        );
+        assert!(
+            (wait + step + moving - total).abs() < 1e-6,
+            "{wait}+{step}+{moving} != {total}"
+        );
     }
     assert!(t.join("workers/rank_1/checkpoints/ckpt_00000002").exists());
 

@@ -5,7 +5,9 @@
 //! Prints env steps/s over both tasks and the time split of an iteration per worker:
 //! simulation (`env.step`: physics, observations, rewards, AMP style reward), inference (the
 //! policy and critics acting, the rollout storage), update (PPO epochs including the gradient
-//! exchange) and, of it, the exchange (gather to the main worker, PCGrad, broadcast). Means over
+//! exchange) and, of it, the exchange (gather to the main worker, PCGrad, broadcast), split into
+//! waiting for the other worker to arrive with its gradients, the PCGrad + optimizer step on the
+//! main worker, and moving the gradients and parameters (the rest). Means over
 //! the iterations after the first (warm-up). Without `--from` it first makes a throwaway
 //! student (teachers and distillation of one iteration each); its quality does not matter for
 //! throughput.
@@ -41,7 +43,8 @@ pub struct FinetuneBenchArgs {
 struct Split {
     steps_per_second: f64,
     iteration: f64,
-    exchange: f64,
+    /// The exchange and its parts (main worker's view) [s]: (total, waiting, step, moving).
+    exchange: (f64, f64, f64, f64),
     /// (task, simulation, inference, update) [s].
     tasks: Vec<(&'static str, f64, f64, f64)>,
 }
@@ -77,7 +80,12 @@ fn split(run: &Path, steps_per_iteration: f64) -> Result<Split> {
     Ok(Split {
         steps_per_second: steps_per_iteration / iteration,
         iteration,
-        exchange: mean_after_first(&cols, "perf/exchange_seconds")?,
+        exchange: (
+            mean_after_first(&cols, "perf/exchange_seconds")?,
+            mean_after_first(&cols, "perf/exchange_wait_seconds")?,
+            mean_after_first(&cols, "perf/exchange_step_seconds")?,
+            mean_after_first(&cols, "perf/exchange_move_seconds")?,
+        ),
         tasks,
     })
 }
@@ -192,18 +200,20 @@ pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
     println!(
-        "| workers | env steps/s | iteration [s] | task | simulation [s] | inference [s] | update [s] | of it exchange [s] |"
+        "| workers | env steps/s | iteration [s] | task | simulation [s] | inference [s] | update [s] | of it exchange [s] | waiting [s] | PCGrad + step [s] | moving [s] |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, s) in &rows {
         for (k, (task, sim, inf, upd)) in s.tasks.iter().enumerate() {
             if k == 0 {
+                let (ex, wait, step, moving) = s.exchange;
                 println!(
-                    "| {name} | {:.0} | {:.2} | {task} | {sim:.2} | {inf:.2} | {upd:.2} | {:.3} |",
-                    s.steps_per_second, s.iteration, s.exchange
+                    "| {name} | {:.0} | {:.2} | {task} | {sim:.2} | {inf:.2} | {upd:.2} | {ex:.3} | \
+                     {wait:.3} | {step:.3} | {moving:.3} |",
+                    s.steps_per_second, s.iteration
                 );
             } else {
-                println!("| | | | {task} | {sim:.2} | {inf:.2} | {upd:.2} | |");
+                println!("| | | | {task} | {sim:.2} | {inf:.2} | {upd:.2} | | | | |");
             }
         }
     }
@@ -224,7 +234,7 @@ pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
         println!(
             "MPI / threads: {:.2}x env steps/s, {:.2}x exchange time",
             m.steps_per_second / t.steps_per_second,
-            m.exchange / t.exchange.max(1e-9)
+            m.exchange.0 / t.exchange.0.max(1e-9)
         );
     }
     println!("runs: {}", a.out.display());
