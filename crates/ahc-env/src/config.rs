@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::command::CommandConfig;
 use crate::error::EnvError;
 use crate::eval_scene::EvalSceneConfig;
-use crate::level_curriculum::LevelRule;
+use crate::level_curriculum::{LevelCurriculum, LevelDefaults};
 use crate::obs::{ObsNoise, ObsScales};
 use crate::randomization::RandomizationConfig;
 use crate::terms::recover::RecoverTermParams;
@@ -217,9 +217,9 @@ fn whole_clip() -> [f64; 2] {
 /// it): they begin near the top of the way up and reach further down as the policy succeeds
 /// from them. A level in [0, 1] sets the phases drawn to the top `level` of
 /// `recover.clip_start_phase` ([`RecoverConfig::clip_phase_range`]: level 1 is the configured
-/// range, 0 its upper end only). The level moves by the [`LevelRule`] after each window of
-/// `num_envs` finished clip starts (the first, shortened episodes left out), judged by the
-/// evaluation's rule (up at the time-out, no fall from standing on the way); it is saved with
+/// range, 0 its upper end only). The level moves by the rule
+/// ([`crate::level_curriculum::LevelRule`]) after each window of `num_envs` finished clip
+/// starts (the first, shortened episodes left out), judged by the evaluation's rule (up at the time-out, no fall from standing on the way); it is saved with
 /// every checkpoint and logged as `curriculum/clip_start_phase_low`.
 ///
 /// Why: starts along the last 40 % of the clips (`clip_start_phase = [0.6, 1.0]`) taught
@@ -228,50 +228,18 @@ fn whole_clip() -> [f64; 2] {
 /// starts down as that part is learned instead of a fixed range. The default shares bracket
 /// that run's training success from its starts (26-52 % per 20 iterations over 300-500, with
 /// exploration noise).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ClipCurriculum {
-    pub enabled: bool,
-    /// Level at the start of training, in [0, 1].
-    pub initial_level: f64,
-    /// Change of the level per window.
-    pub step: f64,
-    /// Success share of a window that reaches further down the clips.
-    pub up_share: f64,
-    /// Success share of a window below which the starts move back up.
-    pub down_share: f64,
-}
+pub type ClipCurriculum = LevelCurriculum<ClipPhaseLevel>;
 
-impl Default for ClipCurriculum {
-    fn default() -> Self {
-        Self {
-            enabled: false,
-            initial_level: 0.25,
-            step: 0.05,
-            up_share: 0.35,
-            down_share: 0.15,
-        }
-    }
-}
+/// The clip curriculum's defaults: off; from level 0.25 (the last quarter of the way up),
+/// 0.05 per window, further down at 35 % success, back up below 15 %.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ClipPhaseLevel;
 
-impl ClipCurriculum {
-    /// The level training starts at: `initial_level` when on, 1 (the configured range) when off.
-    pub fn start_level(&self) -> f64 {
-        if self.enabled {
-            self.initial_level
-        } else {
-            1.0
-        }
-    }
-
-    /// How a window moves the level ([`LevelRule`]).
-    pub fn rule(&self) -> LevelRule {
-        LevelRule {
-            step: self.step,
-            up_share: self.up_share,
-            down_share: self.down_share,
-        }
-    }
+impl LevelDefaults for ClipPhaseLevel {
+    const INITIAL_LEVEL: f64 = 0.25;
+    const STEP: f64 = 0.05;
+    const UP_SHARE: f64 = 0.35;
+    const DOWN_SHARE: f64 = 0.15;
 }
 
 /// Settings of the recovery task (HoST's set-up).
@@ -605,8 +573,7 @@ impl EnvConfig {
             ));
         }
         let cc = &r.clip_curriculum;
-        cc.rule()
-            .validate("recover.clip_curriculum", cc.initial_level)?;
+        cc.validate("recover.clip_curriculum")?;
         if cc.enabled && r.clip_start_share <= 0.0 {
             return Err(EnvError::config(
                 "recover.clip_curriculum.enabled",

@@ -1,11 +1,86 @@
 //! The mechanism of the success-driven curricula: a level in [0, 1] that moves by a step after
-//! each window of judged episodes. Two curricula use it: the randomization ranges
+//! each window of judged episodes ([`LevelWindow`], [`LevelRule`]), and its settings
+//! ([`LevelCurriculum`]). Two curricula use it: the randomization ranges
 //! ([`crate::randomization::RandomizationCurriculum`]) and the phase range of the recovery
 //! task's clip starts ([`crate::config::ClipCurriculum`]).
+
+use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::EnvError;
+
+/// The defaults of one use of [`LevelCurriculum`] (a marker type per curriculum).
+pub trait LevelDefaults {
+    const INITIAL_LEVEL: f64;
+    const STEP: f64;
+    const UP_SHARE: f64;
+    const DOWN_SHARE: f64;
+}
+
+/// A curriculum's settings: off or on, the level it starts at and its [`LevelRule`]. `K`
+/// gives the defaults of the use (config files may leave any field out).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default, bound = "")]
+pub struct LevelCurriculum<K: LevelDefaults> {
+    pub enabled: bool,
+    /// Level at the start of training, in [0, 1] (1 = the configured ranges).
+    pub initial_level: f64,
+    /// Change of the level per window.
+    pub step: f64,
+    /// Success share of a window at or above which the level rises.
+    pub up_share: f64,
+    /// Success share of a window below which the level falls.
+    pub down_share: f64,
+    /// Which use's defaults (no data).
+    #[serde(skip)]
+    pub defaults: PhantomData<K>,
+}
+
+impl<K: LevelDefaults> Default for LevelCurriculum<K> {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            initial_level: K::INITIAL_LEVEL,
+            step: K::STEP,
+            up_share: K::UP_SHARE,
+            down_share: K::DOWN_SHARE,
+            defaults: PhantomData,
+        }
+    }
+}
+
+impl<K: LevelDefaults> LevelCurriculum<K> {
+    /// The level training starts at: `initial_level` when on, 1 (the configured ranges) when
+    /// off.
+    pub fn start_level(&self) -> f64 {
+        if self.enabled {
+            self.initial_level
+        } else {
+            1.0
+        }
+    }
+
+    /// How a window moves the level.
+    pub fn rule(&self) -> LevelRule {
+        LevelRule {
+            step: self.step,
+            up_share: self.up_share,
+            down_share: self.down_share,
+        }
+    }
+
+    /// The level after a window in which `share` of the episodes succeeded.
+    pub fn next_level(&self, level: f64, share: f64) -> f64 {
+        self.rule().next_level(level, share)
+    }
+
+    /// Checks every field; `prefix` is the config table errors name
+    /// (`randomization.curriculum`).
+    pub fn validate(&self, prefix: &str) -> Result<(), EnvError> {
+        self.rule().validate(prefix, self.initial_level)
+    }
+}
 
 /// How a window's success share moves a level.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,8 +105,7 @@ impl LevelRule {
         }
     }
 
-    /// Checks `initial_level` and the rule; `prefix` is the config table errors name
-    /// (`randomization.curriculum`).
+    /// Checks `initial_level` and the rule; `prefix` is the config table errors name.
     pub fn validate(&self, prefix: &str, initial_level: f64) -> Result<(), EnvError> {
         for (field, v) in [
             ("initial_level", initial_level),

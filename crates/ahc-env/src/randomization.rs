@@ -12,7 +12,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::EnvError;
-use crate::level_curriculum::LevelRule;
+use crate::level_curriculum::{LevelCurriculum, LevelDefaults};
 
 /// One randomized quantity: on/off and its uniform range.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -54,60 +54,18 @@ impl Uniform {
 /// Why: with the paper's full table from the first iteration (0-100 ms of delay, friction
 /// down to 0.1, Kp x strength down to 0.64) the walker never learned to stand on 2 cores;
 /// without randomization it did (docs/results, "Standing").
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RandomizationCurriculum {
-    pub enabled: bool,
-    /// Level at the start of training, in [0, 1] (1 = the configured ranges).
-    pub initial_level: f64,
-    /// Change of the level per window.
-    pub step: f64,
-    /// Success share of a window that widens the ranges.
-    pub up_share: f64,
-    /// Success share of a window below which the ranges narrow.
-    pub down_share: f64,
-}
+pub type RandomizationCurriculum = LevelCurriculum<RandomizationLevel>;
 
-impl Default for RandomizationCurriculum {
-    fn default() -> Self {
-        Self {
-            enabled: false,
-            initial_level: 0.0,
-            step: 0.1,
-            up_share: 0.8,
-            down_share: 0.5,
-        }
-    }
-}
+/// The randomization curriculum's defaults: off; from level 0 (the nominal robot), 0.1 per
+/// window, wider at 80 % success, narrower below 50 %.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RandomizationLevel;
 
-impl RandomizationCurriculum {
-    /// The level training starts at: `initial_level` when on, 1 (the full ranges) when off.
-    pub fn start_level(&self) -> f64 {
-        if self.enabled {
-            self.initial_level
-        } else {
-            1.0
-        }
-    }
-
-    /// How a window moves the level ([`LevelRule`]).
-    pub fn rule(&self) -> LevelRule {
-        LevelRule {
-            step: self.step,
-            up_share: self.up_share,
-            down_share: self.down_share,
-        }
-    }
-
-    /// The level after a window in which `share` of the episodes succeeded.
-    pub fn next_level(&self, level: f64, share: f64) -> f64 {
-        self.rule().next_level(level, share)
-    }
-
-    fn validate(&self) -> Result<(), EnvError> {
-        self.rule()
-            .validate("randomization.curriculum", self.initial_level)
-    }
+impl LevelDefaults for RandomizationLevel {
+    const INITIAL_LEVEL: f64 = 0.0;
+    const STEP: f64 = 0.1;
+    const UP_SHARE: f64 = 0.8;
+    const DOWN_SHARE: f64 = 0.5;
 }
 
 /// Random pushes: a velocity kick of the base every `interval` seconds.
@@ -281,7 +239,7 @@ impl RandomizationConfig {
                 ));
             }
         }
-        self.curriculum.validate()?;
+        self.curriculum.validate("randomization.curriculum")?;
         if self.push.enabled && !(self.push.interval > 0.0 && self.push.max_speed >= 0.0) {
             return Err(EnvError::config(
                 "randomization.push",

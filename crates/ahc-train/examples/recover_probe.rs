@@ -94,6 +94,8 @@ fn main() -> Result<(), String> {
     } else {
         cfg.recover.clip_start_share = 0.0;
     }
+    // The START's phases as given, not the training's clip curriculum.
+    cfg.recover.clip_curriculum.enabled = false;
     cfg.random_initial_episode_length = false;
     cfg.randomization.set_all(false);
     cfg.recover.force_curriculum.enabled = false;
