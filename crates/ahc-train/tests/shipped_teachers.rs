@@ -46,10 +46,10 @@ fn the_shipped_standing_teacher_still_stands_for_20_s() {
     );
 }
 
-/// `policies/walk-teacher` (velocity commands, the cpu preset's curriculum at level 0.3 when
+/// `policies/walk-teacher` (velocity commands, the cpu preset's curriculum at level 0.4 when
 /// shipped): on its own config (the curriculum's start, the nominal robot, random commands),
-/// at least 28 of 32 envs (87.5 %) walk the whole 20 s. Measured when shipped (checkpoint 980,
-/// and checkpoint 1630 since 2026-12-22): 32 of 32.
+/// at least 28 of 32 envs (87.5 %) walk the whole 20 s. Measured when shipped: checkpoints 980
+/// and 1630, 32 of 32; checkpoint 2260 (2026-12-22, session 16), 30 of 32.
 #[test]
 fn the_shipped_walking_teacher_still_walks_for_20_s() {
     const WALK_MIN: usize = 28;
