@@ -219,8 +219,9 @@ fn whole_clip() -> [f64; 2] {
 /// `recover.clip_start_phase` ([`RecoverConfig::clip_phase_range`]: level 1 is the configured
 /// range, 0 its upper end only). The level moves by the rule
 /// ([`crate::level_curriculum::LevelRule`]) after each window of `num_envs` finished clip
-/// starts (the first, shortened episodes left out), judged by the evaluation's rule (up at the time-out, no fall from standing on the way); it is saved with
-/// every checkpoint and logged as `curriculum/clip_start_phase_low`.
+/// starts (the first, shortened episodes left out), judged by the evaluation's rule (up at
+/// the time-out, no fall from standing on the way); it is saved with every checkpoint and
+/// logged as `curriculum/clip_start_phase_low`.
 ///
 /// Why: starts along the last 40 % of the clips (`clip_start_phase = [0.6, 1.0]`) taught
 /// recovering from half of them within 5.4e6 env steps and gave the first fallen-start

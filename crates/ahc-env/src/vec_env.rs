@@ -597,7 +597,7 @@ impl VecEnv {
                 }
             }
         }
-        self.update_levels(&judged, &done);
+        self.update_levels(&done);
         for &i in &done {
             let ep = self.slots[i].finished.clone().expect("done");
             self.finished.push(ep);
@@ -622,28 +622,25 @@ impl VecEnv {
         }
     }
 
-    /// The success-driven curricula ([`crate::level_curriculum`]): the randomization level
-    /// counts the `judged` episodes (fallen starts), the clip phase level the clip starts among
-    /// `done`; first, shortened episodes count for neither. A window is `num_envs` episodes.
-    fn update_levels(&mut self, judged: &[usize], done: &[usize]) {
+    /// The success-driven curricula ([`crate::level_curriculum`]) over the episodes `done`:
+    /// the randomization level counts the fallen starts, the clip phase level the clip starts
+    /// (standing starts count for neither, nor do first, shortened episodes). A window is
+    /// `num_envs` episodes.
+    fn update_levels(&mut self, done: &[usize]) {
         let cfg = &self.shared.cfg;
         let len = self.slots.len();
-        let counted = |ids: &[usize]| -> Vec<FinishedEpisode> {
-            ids.iter()
-                .map(|&i| self.slots[i].finished.clone().expect("done"))
-                .filter(|e| !e.shortened)
-                .collect()
-        };
         let (rand, clip) = (&cfg.randomization.curriculum, &cfg.recover.clip_curriculum);
-        if rand.enabled {
-            for ep in counted(judged) {
-                self.randomization
-                    .record(&rand.rule(), ep.succeeded(cfg.task), len);
-            }
-        }
-        if cfg.task == TaskKind::Recover && clip.enabled {
-            for ep in counted(done).iter().filter(|e| e.start == Start::Clip) {
-                self.clip_phase.record(&clip.rule(), ep.recovered(), len);
+        let clip_on = cfg.task == TaskKind::Recover && clip.enabled;
+        for &i in done {
+            let ep = self.slots[i].finished.as_ref().expect("done");
+            match ep.start {
+                _ if ep.shortened => {}
+                Start::Fallen if rand.enabled => {
+                    self.randomization
+                        .record(&rand.rule(), ep.succeeded(cfg.task), len);
+                }
+                Start::Clip if clip_on => self.clip_phase.record(&clip.rule(), ep.recovered(), len),
+                _ => {}
             }
         }
     }
