@@ -13,6 +13,9 @@ pub enum DeployError {
         /// The cause.
         source: std::io::Error,
     },
+    /// An atomic write failed (the file, the step, the cause).
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
     /// A JSON file that does not parse into what it must hold.
     #[error("{}: {source}", path.display())]
     Json {

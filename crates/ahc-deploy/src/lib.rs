@@ -26,7 +26,6 @@
 //! Map: [`bundle`], [`sidecar`], [`runtime`], [`eval_policy`] (the network as an
 //! `ahc_eval::EvalPolicy`), [`sim2sim`], [`gap`], [`g1_policy`], [`workflow`], [`error`].
 
-mod atomic;
 pub mod bundle;
 pub mod error;
 pub mod eval_policy;

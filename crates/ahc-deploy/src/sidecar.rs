@@ -19,7 +19,6 @@ use ahc_g1::motors::{MOTORS, held_motors};
 use ahc_sim::{JOINTS, NUM_JOINTS, SimConfig};
 use serde::{Deserialize, Serialize};
 
-use crate::atomic::write_atomic;
 use crate::error::{DeployError, Result};
 
 /// The `format` this code writes and reads.
@@ -167,7 +166,7 @@ impl Sidecar {
             path: path.into(),
             source,
         })?;
-        write_atomic(path, text.as_bytes())
+        Ok(ahc_atomic::replace(path, text.as_bytes())?)
     }
 
     /// Checks every field and that the per-joint values agree with `sim` (the training

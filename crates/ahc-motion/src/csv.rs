@@ -7,8 +7,7 @@
 //! 12-14) and the wrists (19-21, 26-28) are dropped. Writing puts 0 in those columns. Rows and
 //! columns in errors are 1-based, as a spreadsheet shows them.
 
-use std::fs::{self, File};
-use std::io::{BufWriter, Write};
+use std::fs;
 use std::path::{Path, PathBuf};
 
 use ahc_sim::robot::{NUM_MOTORS, from_motor_order, to_motor_order};
@@ -151,28 +150,5 @@ pub fn format_csv(clip: &MotionClip) -> Result<String, MotionError> {
 pub fn write_csv(clip: &MotionClip, path: impl AsRef<Path>) -> Result<(), MotionError> {
     let path = path.as_ref();
     let text = format_csv(clip)?;
-    write_atomic(path, text.as_bytes())
-}
-
-/// Writes `bytes` to a temporary sibling of `path`, syncs it and renames it to `path`.
-pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), MotionError> {
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| MotionError::Argument(format!("{} does not name a file", path.display())))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let file = File::create(&tmp)?;
-        let mut w = BufWriter::new(file);
-        w.write_all(bytes)?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        MotionError::io("write", path, e)
-    })
+    Ok(ahc_atomic::replace(path, text.as_bytes())?)
 }

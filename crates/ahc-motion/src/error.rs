@@ -12,6 +12,9 @@ pub enum MotionError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// An atomic write failed (the file, the step, the cause).
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
     /// A CSV cell or row is malformed. `row` and `column` are 1-based.
     #[error("{path}: row {row}, column {column}: {reason}")]
     Csv {

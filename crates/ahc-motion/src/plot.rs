@@ -10,7 +10,6 @@ use std::path::Path;
 use ahc_sim::robot::{JOINTS, NUM_JOINTS, Side};
 
 use crate::clip::MotionClip;
-use crate::csv::write_atomic;
 use crate::error::MotionError;
 use crate::limits::{default_pose, range};
 
@@ -152,7 +151,7 @@ pub fn plot_clip(clip: &MotionClip, path: impl AsRef<Path>) -> Result<(), Motion
         writer.write_image_data(&rgb).map_err(png_error)?;
         writer.finish().map_err(png_error)?;
     }
-    write_atomic(path, &bytes)
+    Ok(ahc_atomic::replace(path, &bytes)?)
 }
 
 #[cfg(test)]

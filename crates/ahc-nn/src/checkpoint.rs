@@ -9,9 +9,7 @@
 //! safetensors is an error naming the path.
 
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 use burn::module::Module;
 use burn::store::{ApplyError, ApplyResult, ModuleSnapshot, SafetensorsStore};
@@ -25,7 +23,7 @@ pub fn save<M: Module>(module: &M, path: impl AsRef<Path>) -> Result<()> {
         path: path.to_path_buf(),
         message: format!("could not serialize the module: {message}"),
     })?;
-    write_atomic(path, &bytes)
+    Ok(ahc_atomic::replace(path, &bytes)?)
 }
 
 /// The safetensors bytes of `module`'s parameters, the same bytes for the same parameters (the
@@ -155,41 +153,6 @@ fn check(result: &ApplyResult, path: &Path) -> Result<()> {
             tensor: tensor.clone(),
             others,
         });
-    }
-    Ok(())
-}
-
-/// Writes `bytes` to a fresh temporary file in `path`'s folder, syncs it, and renames it onto
-/// `path`. The temporary file is removed if any step fails.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let io = |source| NnError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| io(std::io::Error::other("the path has no file name")))?;
-    let mut tmp_name = name.to_os_string();
-    tmp_name.push(format!(
-        ".tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let tmp: PathBuf = path.with_file_name(tmp_name);
-    let result = (|| -> std::io::Result<()> {
-        let mut file = fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        drop(file);
-        fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(io(e));
     }
     Ok(())
 }

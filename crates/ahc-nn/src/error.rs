@@ -29,6 +29,10 @@ pub enum NnError {
         source: std::io::Error,
     },
 
+    /// An atomic write failed (the file, the step, the cause).
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
+
     /// The file exists but is not a readable safetensors file.
     #[error("checkpoint {} is corrupt or not a safetensors file: {message}", path.display())]
     Corrupt {

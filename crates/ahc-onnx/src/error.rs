@@ -82,6 +82,9 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
+    /// An atomic write failed (the file, the step, the cause).
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
     /// A JSON file that is not a `PolicySpec`.
     #[error("{}: {source}", path.display())]
     Json {

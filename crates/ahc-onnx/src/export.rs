@@ -5,7 +5,6 @@
 
 use std::path::Path;
 
-use crate::atomic::write_atomic;
 use crate::error::{Result, SpecError};
 use crate::graph::policy_graph;
 use crate::onnx_ir::Model;
@@ -44,5 +43,5 @@ pub fn to_onnx_bytes(spec: &PolicySpec, producer: &str) -> Result<Vec<u8>, SpecE
 /// producer `ahc-onnx`. Errors name the spec's problem or the path.
 pub fn write_onnx(spec: &PolicySpec, path: impl AsRef<Path>) -> Result<()> {
     let bytes = to_onnx_bytes(spec, "ahc-onnx")?;
-    write_atomic(path.as_ref(), &bytes)
+    Ok(ahc_atomic::replace(path.as_ref(), &bytes)?)
 }

@@ -2,7 +2,6 @@
 
 use std::path::Path;
 
-use crate::atomic::write_atomic;
 use crate::error::{Error, Result};
 use crate::spec::PolicySpec;
 
@@ -33,6 +32,6 @@ impl PolicySpec {
             path: path.into(),
             source,
         })?;
-        write_atomic(path, text.as_bytes())
+        Ok(ahc_atomic::replace(path, text.as_bytes())?)
     }
 }

@@ -13,7 +13,6 @@
 //! For the student, D = 759 (10 x 69 history ++ 69 current proprioception), A = 20, K = 2;
 //! nothing here fixes those numbers.
 
-mod atomic;
 pub mod error;
 mod export;
 mod forward;

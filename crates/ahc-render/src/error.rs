@@ -94,6 +94,8 @@ pub enum RenderError {
         path: PathBuf,
         reason: String,
     },
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
     #[error("{path}: {what}: {source}", path = .path.display())]
     Io {
         path: PathBuf,

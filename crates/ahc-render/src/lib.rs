@@ -14,7 +14,6 @@
 //!
 //! System packages (EGL, Mesa, ffmpeg): `scripts/setup-render.sh`.
 
-mod atomic;
 pub mod camera;
 pub mod error;
 pub mod frame;

@@ -4,15 +4,15 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use crate::atomic::{TmpFile, ensure_parent};
 use crate::error::{RenderError, Result};
 use crate::frame::Frame;
+use ahc_atomic::{TmpFile, ensure_parent};
 
 /// Writes `frame` to `path` as PNG (temporary file, then rename); returns the path.
 pub fn write_png(frame: &Frame, path: impl AsRef<Path>) -> Result<PathBuf> {
     let path = path.as_ref();
     ensure_parent(path)?;
-    let tmp = TmpFile::beside(path);
+    let tmp = TmpFile::beside(path)?;
     let file =
         File::create(tmp.path()).map_err(RenderError::io(path, "could not create the PNG"))?;
     let encode_err = |e: png::EncodingError| RenderError::Encoder {
@@ -32,5 +32,5 @@ pub fn write_png(frame: &Frame, path: impl AsRef<Path>) -> Result<PathBuf> {
     out.flush()
         .map_err(RenderError::io(path, "could not write the PNG"))?;
     drop(out);
-    tmp.commit()
+    Ok(tmp.commit()?)
 }

@@ -151,17 +151,6 @@ impl Chart {
             let mut w = enc.write_header().map_err(|e| draw(e.to_string()))?;
             w.write_image_data(&rgb).map_err(|e| draw(e.to_string()))?;
         }
-        write_atomic(path, &bytes)
+        Ok(ahc_atomic::write(path, &bytes)?)
     }
-}
-
-/// Writes `bytes` to `path` atomically, creating its folder (`ahc_run::atomic::write`).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
-    ahc_run::atomic::write(path, bytes).map_err(|e| match e {
-        ahc_run::RunError::Io { path, source } => ReportError::Io { path, source },
-        ahc_run::RunError::Invalid { path, reason } => ReportError::Draw {
-            path,
-            message: reason,
-        },
-    })
 }

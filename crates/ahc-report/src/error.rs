@@ -9,6 +9,9 @@ pub enum ReportError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// An atomic write failed (the file, the step, the cause).
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
     #[error("{path}:{line}: {message}")]
     Parse {
         path: PathBuf,

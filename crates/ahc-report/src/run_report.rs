@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::{Chart, MetricsLog, ReportError, Series, chart::write_atomic};
+use crate::{Chart, MetricsLog, ReportError, Series};
 
 /// One chart of the report: the columns containing any of `patterns`.
 struct Plot {
@@ -128,8 +128,21 @@ pub fn write(run: &Path, out: &Path) -> Result<Written, ReportError> {
         chart.write_png(&path)?;
         written.charts.push(path);
     }
-    let config = std::fs::read_to_string(run.join("config.toml")).unwrap_or_default();
-    if let Some(method) = crate::table2::method_of(&config) {
+    // A run without a config (metrics copied alone) has no Table 2; any other problem with
+    // the config is an error that names it.
+    let config_path = run.join("config.toml");
+    let config = match std::fs::read_to_string(&config_path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+        Err(e) => return Err(ReportError::io(&config_path, e)),
+    };
+    let method =
+        crate::table2::method_of(&config).map_err(|(line, message)| ReportError::Parse {
+            path: config_path.clone(),
+            line,
+            message,
+        })?;
+    if let Some(method) = method {
         let name = run.display().to_string();
         written.table2 = crate::table2::row(&name, method, &log);
         if let Some(r) = &written.table2 {
@@ -143,6 +156,6 @@ pub fn write(run: &Path, out: &Path) -> Result<Written, ReportError> {
         let _ = writeln!(md, "![{name}]({name})");
     }
     written.markdown = out.join("report.md");
-    write_atomic(&written.markdown, md.as_bytes())?;
+    ahc_atomic::write(&written.markdown, md.as_bytes())?;
     Ok(written)
 }

@@ -17,19 +17,46 @@ pub const PAPER: [(&str, f64); 4] = [
     ("AHC (ours)", 0.535),
 ];
 
-/// The Table 2 method name of a fine-tuning config, None when it is not one.
-pub fn method_of(config_toml: &str) -> Option<&'static str> {
-    let v: toml::Table = config_toml.parse().ok()?;
-    let critics = v.get("critics")?.as_str()?;
-    let surgery = v.get("surgery")?.as_str()?;
+/// The Table 2 method name of a fine-tuning config; `Ok(None)` when the config is not a
+/// fine-tuning one (no `critics` key). A config that does not parse, or a fine-tuning config
+/// whose `critics` or `surgery` is missing or unknown, is an error `(line, message)` (line
+/// 1-based, 0 when the problem has no place), so a report never leaves Table 2 out in silence.
+pub fn method_of(config_toml: &str) -> Result<Option<&'static str>, (usize, String)> {
+    let v: toml::Table = config_toml.parse().map_err(|e: toml::de::Error| {
+        let line = e
+            .span()
+            .map_or(0, |s| config_toml[..s.start].lines().count().max(1));
+        (line, e.message().to_string())
+    })?;
+    let Some(critics) = v.get("critics") else {
+        return Ok(None);
+    };
+    let text = |key: &str, value: Option<&toml::Value>| {
+        value
+            .and_then(|x| x.as_str())
+            .map(str::to_string)
+            .ok_or_else(|| {
+                (
+                    0,
+                    format!("a fine-tuning config needs `{key}` as a string (found {value:?})"),
+                )
+            })
+    };
+    let critics = text("critics", Some(critics))?;
+    let surgery = text("surgery", v.get("surgery"))?;
     let pc = surgery != "off";
-    Some(match (critics, pc) {
+    Ok(Some(match (critics.as_str(), pc) {
         ("shared", false) => PAPER[0].0,
         ("shared", true) => PAPER[1].0,
         ("behavior", false) => PAPER[2].0,
         ("behavior", true) => PAPER[3].0,
-        _ => return None,
-    })
+        _ => {
+            return Err((
+                0,
+                format!("critics = {critics:?}: expected \"shared\" or \"behavior\""),
+            ));
+        }
+    }))
 }
 
 /// One measured row.
@@ -91,11 +118,27 @@ mod tests {
     #[test]
     fn methods_from_configs() {
         let cfg = |c: &str, s: &str| format!("seed = 0\ncritics = \"{c}\"\nsurgery = \"{s}\"\n");
-        assert_eq!(method_of(&cfg("shared", "off")), Some("AHC-SC-w/o-PC"));
-        assert_eq!(method_of(&cfg("shared", "one_random")), Some("AHC-SC-PC"));
-        assert_eq!(method_of(&cfg("behavior", "off")), Some("AHC-BC-w/o-PC"));
-        assert_eq!(method_of(&cfg("behavior", "symmetric")), Some("AHC (ours)"));
-        assert_eq!(method_of("seed = 0\n"), None);
+        assert_eq!(method_of(&cfg("shared", "off")), Ok(Some("AHC-SC-w/o-PC")));
+        assert_eq!(
+            method_of(&cfg("shared", "one_random")),
+            Ok(Some("AHC-SC-PC"))
+        );
+        assert_eq!(
+            method_of(&cfg("behavior", "off")),
+            Ok(Some("AHC-BC-w/o-PC"))
+        );
+        assert_eq!(
+            method_of(&cfg("behavior", "symmetric")),
+            Ok(Some("AHC (ours)"))
+        );
+        assert_eq!(method_of("seed = 0\n"), Ok(None));
+        // Broken configs are errors that say where, not a silent "no Table 2".
+        let (line, msg) = method_of("seed = 0\ncritics = \n").unwrap_err();
+        assert_eq!(line, 2, "{msg}");
+        let (_, msg) = method_of(&cfg("both", "off")).unwrap_err();
+        assert!(msg.contains("both"), "{msg}");
+        let (_, msg) = method_of("critics = \"shared\"\n").unwrap_err();
+        assert!(msg.contains("surgery"), "{msg}");
     }
 
     #[test]

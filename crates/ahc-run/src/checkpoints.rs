@@ -27,20 +27,12 @@ impl Checkpoints {
 
     /// Writes a checkpoint for `iteration` from `(file name, bytes)` pairs.
     pub fn save(&self, iteration: u64, files: &[(&str, Vec<u8>)]) -> Result<PathBuf, RunError> {
-        let final_dir = self.dir.join(format!("ckpt_{iteration:08}"));
-        let tmp = self
-            .dir
-            .join(format!(".ckpt_{iteration:08}.tmp{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&tmp);
-        std::fs::create_dir_all(&tmp).map_err(|e| RunError::io(&tmp, e))?;
+        let tmp = ahc_atomic::TmpDir::beside(&self.dir.join(format!("ckpt_{iteration:08}")))?;
         for (name, bytes) in files {
-            crate::atomic::write(&tmp.join(name), bytes)?;
+            ahc_atomic::write(&tmp.path().join(name), bytes)?;
         }
-        crate::atomic::write(&tmp.join(COMPLETE), iteration.to_string().as_bytes())?;
-        if final_dir.exists() {
-            std::fs::remove_dir_all(&final_dir).map_err(|e| RunError::io(&final_dir, e))?;
-        }
-        std::fs::rename(&tmp, &final_dir).map_err(|e| RunError::io(&final_dir, e))?;
+        ahc_atomic::replace(&tmp.path().join(COMPLETE), iteration.to_string().as_bytes())?;
+        let final_dir = tmp.commit()?;
         self.prune()?;
         Ok(final_dir)
     }

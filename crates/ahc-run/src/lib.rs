@@ -1,13 +1,13 @@
 //! ahc-run: what a training run leaves on disk, written so that nothing is ever half-written.
 //!
-//! - [`atomic`]: write-to-temp-then-rename for every file that is replaced.
+//! Every file it replaces is written through `ahc_atomic` (temporary beside it, synced,
+//! renamed).
 //! - [`run_dir`]: a self-describing run directory created before the first step: resolved
 //!   config, seed, git commit and dirty flag, versions ([`RunDir`]).
 //! - [`metrics`]: a CSV of scalars per iteration and TensorBoard event files ([`tensorboard`]).
 //! - [`checkpoints`]: numbered checkpoints, atomic, the newest found on resume.
 //! - [`progress`]: a one-line progress bar with rate and ETA on stderr.
 
-pub mod atomic;
 pub mod checkpoints;
 pub mod metrics;
 pub mod progress;
@@ -24,6 +24,8 @@ pub enum RunError {
         path: std::path::PathBuf,
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
     #[error("{path}: {reason}")]
     Invalid {
         path: std::path::PathBuf,

@@ -28,13 +28,14 @@ impl Metrics {
             Ok(text) => {
                 let kept = rows_before(&text, start);
                 if kept.len() != text.len() {
-                    crate::atomic::replace(&csv_path, kept.as_bytes())?;
+                    ahc_atomic::replace(&csv_path, kept.as_bytes())?;
                 }
                 kept.lines()
                     .next()
                     .map(|h| h.split(',').map(str::to_string).collect())
             }
-            Err(_) => None,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(RunError::io(&csv_path, e)),
         };
         let csv = std::fs::OpenOptions::new()
             .create(true)
@@ -109,7 +110,7 @@ impl Metrics {
             out.push_str(&pad);
             out.push('\n');
         }
-        crate::atomic::replace(&self.csv_path, out.as_bytes())?;
+        ahc_atomic::replace(&self.csv_path, out.as_bytes())?;
         self.csv = std::fs::OpenOptions::new()
             .append(true)
             .open(&self.csv_path)

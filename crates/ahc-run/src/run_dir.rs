@@ -57,9 +57,9 @@ impl RunDir {
             });
         }
         std::fs::create_dir_all(path).map_err(|e| RunError::io(path, e))?;
-        crate::atomic::write(&path.join("config.toml"), config_toml.as_bytes())?;
+        ahc_atomic::write(&path.join("config.toml"), config_toml.as_bytes())?;
         let json = serde_json::to_vec_pretty(meta).expect("meta serializes");
-        crate::atomic::write(&path.join("meta.json"), &json)?;
+        ahc_atomic::write(&path.join("meta.json"), &json)?;
         Ok(Self { path: path.into() })
     }
 

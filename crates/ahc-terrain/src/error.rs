@@ -19,15 +19,9 @@ pub enum TerrainError {
         /// What the value must satisfy.
         reason: String,
     },
-    /// A file could not be created or written.
-    #[error("i/o error on `{}`: {source}", path.display())]
-    Io {
-        /// The file that failed.
-        path: PathBuf,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
-    },
+    /// A file could not be written (atomically: the file, the step, the cause).
+    #[error(transparent)]
+    Write(#[from] ahc_atomic::WriteError),
     /// The PNG encoder failed.
     #[error("png encoding failed for `{}`: {source}", path.display())]
     Png {

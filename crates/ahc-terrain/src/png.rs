@@ -6,8 +6,6 @@
 //! through blue and green; a flat field is drawn in the middle colour.
 //! [`write_terrain_png`] also draws 1-pixel light lines on patch boundaries.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
 use crate::error::TerrainError;
@@ -103,14 +101,14 @@ fn encode(path: &Path, w: usize, h: usize, data: &[u8]) -> Result<(), TerrainErr
             return Err(png_err(png::EncodingError::LimitsExceeded));
         }
     };
-    let file = File::create(path).map_err(|source| TerrainError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut encoder = png::Encoder::new(BufWriter::new(file), w, h);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header().map_err(png_err)?;
-    writer.write_image_data(data).map_err(png_err)?;
-    writer.finish().map_err(png_err)
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, w, h);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(png_err)?;
+        writer.write_image_data(data).map_err(png_err)?;
+        writer.finish().map_err(png_err)?;
+    }
+    Ok(ahc_atomic::write(path, &bytes)?)
 }

@@ -187,6 +187,9 @@ fn corrupt_or_absent_files_name_the_path() {
         dir.join("no/such/dir/x.safetensors"),
     )
     .unwrap_err();
-    assert!(matches!(err, NnError::Io { .. }), "{err}");
+    assert!(
+        matches!(err, NnError::Write(_)) && err.to_string().contains("no/such/dir/x.safetensors"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

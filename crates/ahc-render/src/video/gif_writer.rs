@@ -7,9 +7,9 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use super::{FrameSize, check_fps};
-use crate::atomic::{TmpFile, ensure_parent};
 use crate::error::{RenderError, Result};
 use crate::frame::Frame;
+use ahc_atomic::{TmpFile, ensure_parent};
 
 /// NeuQuant speed, 1 (best) to 30 (fastest).
 pub const QUANT_SPEED: i32 = 10;
@@ -32,7 +32,7 @@ impl GifWriter {
         ensure_parent(path)?;
         let delay = (100.0 / fps).round().clamp(2.0, f64::from(u16::MAX)) as u16;
         Ok(Self {
-            tmp: Some(TmpFile::beside(path)),
+            tmp: Some(TmpFile::beside(path)?),
             target: path.to_path_buf(),
             delay,
             encoder: None,
@@ -105,6 +105,6 @@ impl GifWriter {
             .map_err(RenderError::io(&self.target, "could not write the GIF"))?;
         drop(out);
         let tmp = self.tmp.take().expect("the temporary lives until finish");
-        tmp.commit()
+        Ok(tmp.commit()?)
     }
 }

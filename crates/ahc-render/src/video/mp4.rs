@@ -9,9 +9,9 @@ use std::process::{Child, ChildStdin, Command, Stdio};
 use std::thread::JoinHandle;
 
 use super::{FrameSize, check_fps};
-use crate::atomic::{TmpFile, ensure_parent};
 use crate::error::{RenderError, Result};
 use crate::frame::Frame;
+use ahc_atomic::{TmpFile, ensure_parent};
 
 const TOOL: &str = "ffmpeg";
 /// Characters of ffmpeg's error output kept in an error message.
@@ -66,7 +66,7 @@ impl Mp4Writer {
         ensure_parent(path)?;
         Ok(Self {
             tool,
-            tmp: Some(TmpFile::beside(path)),
+            tmp: Some(TmpFile::beside(path)?),
             target: path.to_path_buf(),
             fps,
             encoder: None,
@@ -213,7 +213,7 @@ impl Mp4Writer {
             });
         }
         let tmp = self.tmp.take().expect("the temporary lives until finish");
-        tmp.commit()
+        Ok(tmp.commit()?)
     }
 }
 

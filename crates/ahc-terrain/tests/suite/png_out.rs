@@ -60,7 +60,15 @@ fn terrain_png_draws_patch_boundaries() {
 #[test]
 fn io_error_names_the_path() {
     let f = HeightField::new(2, 2, 0.1, [0.0, 0.0]);
-    let path = out("no-such-dir/x.png");
+    // A missing folder is created; a folder that cannot be (a file is in the way) is an
+    // error naming the path, and the write leaves nothing behind.
+    let made = out("made-dir/x.png");
+    let _ = std::fs::remove_dir_all(made.parent().unwrap());
+    write_png(&f, &made).unwrap();
+    assert!(made.is_file());
+    let blocker = out("a-file");
+    std::fs::write(&blocker, b"x").unwrap();
+    let path = blocker.join("x.png");
     let msg = write_png(&f, &path).unwrap_err().to_string();
-    assert!(msg.contains("no-such-dir/x.png"), "{msg}");
+    assert!(msg.contains("a-file"), "{msg}");
 }

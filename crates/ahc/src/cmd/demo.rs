@@ -247,7 +247,7 @@ pub fn run(a: Args) -> Result<()> {
         bundle.display()
     );
     let readme = a.out.join("README.md");
-    crate::io::write_atomic(&readme, md.as_bytes())?;
+    ahc_atomic::write(&readme, md.as_bytes())?;
     println!("{table}");
     println!("ahc demo: report in {}", readme.display());
     Ok(())

@@ -106,8 +106,8 @@ pub fn run(a: Args) -> Result<()> {
             .collect::<Result<Result<Vec<_>, _>, _>>()
             .map_err(|e| anyhow!("{e}"))??,
     )?;
-    crate::io::write_atomic(&out.join("eval.json"), json.as_bytes())?;
-    crate::io::write_atomic(&out.join("eval.md"), md.as_bytes())?;
+    ahc_atomic::write(&out.join("eval.json"), json.as_bytes())?;
+    ahc_atomic::write(&out.join("eval.md"), md.as_bytes())?;
     println!("{md}");
     println!(
         "written: {}, {}",

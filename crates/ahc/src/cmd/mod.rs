@@ -44,7 +44,7 @@ where
         eprintln!("{}: iterations {} -> {n}", path.display(), total(&mut cfg));
         *total(&mut cfg) = n;
         let text = toml::to_string(&cfg).map_err(|e| anyhow::anyhow!(e))?;
-        crate::io::write_atomic(&path, text.as_bytes())?;
+        ahc_atomic::write(&path, text.as_bytes())?;
     }
     Ok(cfg)
 }

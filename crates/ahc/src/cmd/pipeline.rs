@@ -131,7 +131,7 @@ fn stage(
     }
     if done >= target {
         let marker = format!("{{\"iterations\": {done}}}\n");
-        ahc_run::atomic::write(&dir.join(DONE), marker.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+        ahc_atomic::write(&dir.join(DONE), marker.as_bytes())?;
         Ok(StageEnd::Finished)
     } else {
         Ok(StageEnd::Stopped)

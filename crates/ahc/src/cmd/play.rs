@@ -450,7 +450,7 @@ pub fn write_accel(played: &Played, title: &str, png: &Path) -> Result<PathBuf> 
         );
     }
     let csv_path = png.with_extension("csv");
-    ahc_run::atomic::write(&csv_path, csv.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+    ahc_atomic::write(&csv_path, csv.as_bytes())?;
     let mut chart = Chart::new(title, "time [s]", "joint acceleration [rad/s^2]");
     for (k, (_, name)) in TRACED.iter().enumerate() {
         let pts = played.trace.iter().map(|r| (r.time, r.qacc[k])).collect();

@@ -67,7 +67,7 @@ pub fn write_report(
                 "\n## Joint accelerations during a recovery trial\n\nOne trial of the Table 1 recovery protocol on the plane ({:.1} s, outcome: {}); data in `joint_acceleration.csv`.\n\n![joint_acceleration.png](joint_acceleration.png)",
                 played.seconds, played.outcome
             );
-            ahc_run::atomic::replace(&w.markdown, md.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+            ahc_atomic::replace(&w.markdown, md.as_bytes())?;
             files.extend([png, csv]);
         }
     }

@@ -77,7 +77,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     cfg.validate()?;
     std::fs::create_dir_all(&args.out)?;
-    crate::io::write_atomic(
+    ahc_atomic::write(
         &args.out.join("sim.toml"),
         toml::to_string(&cfg)?.as_bytes(),
     )?;
@@ -109,9 +109,9 @@ pub fn run(args: Args) -> Result<()> {
         scenes,
     };
     let json = args.out.join("report.json");
-    crate::io::write_atomic(&json, serde_json::to_string_pretty(&report)?.as_bytes())?;
+    ahc_atomic::write(&json, serde_json::to_string_pretty(&report)?.as_bytes())?;
     let md = args.out.join("report.md");
-    crate::io::write_atomic(&md, markdown(&report).as_bytes())?;
+    ahc_atomic::write(&md, markdown(&report).as_bytes())?;
     println!("{}", markdown(&report));
     println!(
         "wrote {}, {} and {}",

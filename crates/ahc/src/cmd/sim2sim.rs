@@ -47,7 +47,7 @@ pub fn run(a: Args) -> Result<()> {
     let r = ahc_deploy::run_sim2sim(&a.bundle, &s, &eval).map_err(|e| anyhow!("{e}"))?;
     let md = r.to_markdown();
     let out = a.out.unwrap_or_else(|| a.bundle.join("sim2sim.md"));
-    crate::io::write_atomic(&out, md.as_bytes())?;
+    ahc_atomic::write(&out, md.as_bytes())?;
     println!("{md}\nwritten: {}", out.display());
     Ok(())
 }
