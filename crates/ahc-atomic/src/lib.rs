@@ -97,64 +97,83 @@ pub fn replace(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
         .create_new(true)
         .open(tmp.path())
         .map_err(err(path, "could not create a temporary file for"))?;
+    // Synced through the handle that wrote it (`TmpFile::commit` reopens, for streams
+    // written by others).
     file.write_all(bytes)
+        .and_then(|()| file.sync_all())
         .map_err(err(path, "could not write"))?;
     drop(file);
-    tmp.commit().map(|_| ())
+    tmp.0.rename_into_place().map(|_| ())
+}
+
+/// A reserved temporary path beside `target`, a file or a folder, removed on drop unless
+/// renamed into place: the one mechanism under [`TmpFile`] and [`TmpDir`].
+#[derive(Debug)]
+struct Temporary {
+    tmp: PathBuf,
+    target: PathBuf,
+    is_dir: bool,
+    committed: bool,
+}
+
+impl Temporary {
+    fn beside(target: &Path, is_dir: bool) -> Result<Self, WriteError> {
+        Ok(Self {
+            tmp: temporary_beside(target)?,
+            target: target.to_path_buf(),
+            is_dir,
+            committed: false,
+        })
+    }
+
+    fn rename_into_place(mut self) -> Result<PathBuf, WriteError> {
+        std::fs::rename(&self.tmp, &self.target).map_err(err(
+            &self.target,
+            "could not move the finished result into place at",
+        ))?;
+        self.committed = true;
+        Ok(std::mem::take(&mut self.target))
+    }
+}
+
+impl Drop for Temporary {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = if self.is_dir {
+                std::fs::remove_dir_all(&self.tmp)
+            } else {
+                std::fs::remove_file(&self.tmp)
+            };
+        }
+    }
 }
 
 /// A temporary file beside its target, for writers that stream (PNG encoders, video encoders,
 /// an external `ffmpeg`): write to [`TmpFile::path`], then [`TmpFile::commit`]. Removed on drop
 /// unless committed.
 #[derive(Debug)]
-pub struct TmpFile {
-    tmp: PathBuf,
-    target: PathBuf,
-    committed: bool,
-}
+pub struct TmpFile(Temporary);
 
 impl TmpFile {
     /// Reserves a unique temporary name beside `target` (nothing is created yet).
     pub fn beside(target: &Path) -> Result<Self, WriteError> {
-        Ok(Self {
-            tmp: temporary_beside(target)?,
-            target: target.to_path_buf(),
-            committed: false,
-        })
+        Temporary::beside(target, false).map(Self)
     }
 
     /// Where to write.
     pub fn path(&self) -> &Path {
-        &self.tmp
-    }
-
-    /// The file this will become.
-    pub fn target(&self) -> &Path {
-        &self.target
+        &self.0.tmp
     }
 
     /// Syncs the finished temporary file to disk and renames it over the target.
-    pub fn commit(mut self) -> Result<PathBuf, WriteError> {
-        std::fs::File::open(&self.tmp)
+    pub fn commit(self) -> Result<PathBuf, WriteError> {
+        std::fs::File::open(self.path())
             .and_then(|f| f.sync_all())
             .map_err(err(
-                &self.target,
+                &self.0.target,
                 "could not sync the finished temporary of",
             ))?;
-        std::fs::rename(&self.tmp, &self.target).map_err(err(
-            &self.target,
-            "could not move the finished file into place at",
-        ))?;
-        self.committed = true;
-        Ok(self.target.clone())
-    }
-}
-
-impl Drop for TmpFile {
-    fn drop(&mut self) {
-        if !self.committed {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
+        self.0.rename_into_place()
     }
 }
 
@@ -162,51 +181,31 @@ impl Drop for TmpFile {
 /// filled with [`replace`] under [`TmpDir::path`], then [`TmpDir::commit`] replaces the target
 /// folder. Removed with its contents on drop unless committed.
 #[derive(Debug)]
-pub struct TmpDir {
-    tmp: PathBuf,
-    target: PathBuf,
-    committed: bool,
-}
+pub struct TmpDir(Temporary);
 
 impl TmpDir {
     /// Creates a unique empty temporary folder beside `target` (and `target`'s parent).
     pub fn beside(target: &Path) -> Result<Self, WriteError> {
         ensure_parent(target)?;
-        let tmp = temporary_beside(target)?;
-        std::fs::create_dir(&tmp).map_err(err(&tmp, "could not create the folder"))?;
-        Ok(Self {
-            tmp,
-            target: target.to_path_buf(),
-            committed: false,
-        })
+        let t = Temporary::beside(target, true)?;
+        std::fs::create_dir(&t.tmp).map_err(err(&t.tmp, "could not create the folder"))?;
+        Ok(Self(t))
     }
 
     /// Where to write the folder's files.
     pub fn path(&self) -> &Path {
-        &self.tmp
+        &self.0.tmp
     }
 
     /// Replaces the target folder (removing an old one of the same name) with this one. The
     /// files inside were synced as they were written through [`replace`].
-    pub fn commit(mut self) -> Result<PathBuf, WriteError> {
-        if self.target.exists() {
-            std::fs::remove_dir_all(&self.target)
-                .map_err(err(&self.target, "could not remove the old folder"))?;
+    pub fn commit(self) -> Result<PathBuf, WriteError> {
+        let target = &self.0.target;
+        if target.exists() {
+            std::fs::remove_dir_all(target)
+                .map_err(err(target, "could not remove the old folder"))?;
         }
-        std::fs::rename(&self.tmp, &self.target).map_err(err(
-            &self.target,
-            "could not move the finished folder into place at",
-        ))?;
-        self.committed = true;
-        Ok(self.target.clone())
-    }
-}
-
-impl Drop for TmpDir {
-    fn drop(&mut self) {
-        if !self.committed {
-            let _ = std::fs::remove_dir_all(&self.tmp);
-        }
+        self.0.rename_into_place()
     }
 }
 
