@@ -127,6 +127,57 @@ pub struct ForceCurriculum {
     /// alone (a lifted robot that stands is light and hops).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub head_band: Option<[f64; 2]>,
+    /// A harness on the pelvis beside the lift: it rights the pelvis and holds it over the
+    /// feet, acting and fading with the lift (its gains times the env's force over the
+    /// initial force). None (the default, HoST's): the lift alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harness: Option<Harness>,
+}
+
+/// Gains of the [`ForceCurriculum::harness`] at the whole initial force, applied to the pelvis
+/// (MuJoCo's `xfrc_applied`, at its centre of mass, world frame, set once per policy step):
+/// torque `tilt_stiffness * (z_b x z_w) - tilt_damping * w_xy` (`z_b` the pelvis's up axis,
+/// so the righting torque is `tilt_stiffness * sin(tilt)`; `w_xy` its world angular
+/// velocity's horizontal part) and force `center_stiffness * (p_feet - p_base)_xy -
+/// center_damping * v_base_xy` (`p_feet` the mean of the two soles).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Harness {
+    /// [N m / rad]
+    pub tilt_stiffness: f64,
+    /// [N m s / rad]
+    pub tilt_damping: f64,
+    /// [N / m]
+    pub center_stiffness: f64,
+    /// [N s / m]
+    pub center_damping: f64,
+}
+
+impl Harness {
+    /// Torque (3) and force (3) on the pelvis, world frame, at the whole initial force, for a
+    /// base at `base_pos` with orientation `base_quat` (w, x, y, z), world linear velocity
+    /// `base_vel`, body angular velocity `base_ang_vel` and soles at `feet`.
+    pub fn wrench(
+        &self,
+        base_pos: [f64; 3],
+        base_quat: [f64; 4],
+        base_vel: [f64; 3],
+        base_ang_vel: [f64; 3],
+        feet: [[f64; 3]; 2],
+    ) -> [f64; 6] {
+        let up = ahc_sim::math::quat_rotate(&base_quat, &[0.0, 0.0, 1.0]);
+        let w = ahc_sim::math::quat_rotate(&base_quat, &base_ang_vel);
+        let mid = |k: usize| 0.5 * (feet[0][k] + feet[1][k]);
+        [
+            self.center_stiffness * (mid(0) - base_pos[0]) - self.center_damping * base_vel[0],
+            self.center_stiffness * (mid(1) - base_pos[1]) - self.center_damping * base_vel[1],
+            0.0,
+            // up x (0, 0, 1) = (up_y, -up_x, 0)
+            self.tilt_stiffness * up[1] - self.tilt_damping * w[0],
+            -self.tilt_stiffness * up[0] - self.tilt_damping * w[1],
+            0.0,
+        ]
+    }
 }
 
 impl ForceCurriculum {
@@ -155,6 +206,22 @@ impl ForceCurriculum {
                 return Err(EnvError::config(&name(field), v, &format!("must be {req}")));
             }
         }
+        if let Some(h) = self.harness {
+            for (field, v) in [
+                ("tilt_stiffness", h.tilt_stiffness),
+                ("tilt_damping", h.tilt_damping),
+                ("center_stiffness", h.center_stiffness),
+                ("center_damping", h.center_damping),
+            ] {
+                if !nonneg(v) {
+                    return Err(EnvError::config(
+                        &name(&format!("harness.{field}")),
+                        v,
+                        "must be >= 0",
+                    ));
+                }
+            }
+        }
         if let Some([lo, hi]) = self.head_band
             && !(lo.is_finite() && hi.is_finite() && lo < hi)
         {
@@ -180,6 +247,7 @@ impl Default for ForceCurriculum {
             action_scale_step: 0.0,
             action_scale_min: 0.25,
             head_band: None,
+            harness: None,
         }
     }
 }
@@ -606,5 +674,65 @@ impl EnvConfig {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_harness_rights_the_pelvis_and_pulls_it_over_the_feet() {
+        let h = Harness {
+            tilt_stiffness: 100.0,
+            tilt_damping: 10.0,
+            center_stiffness: 200.0,
+            center_damping: 20.0,
+        };
+        let feet = [[0.3, 0.1, 0.0], [0.3, -0.1, 0.0]];
+        // Upright, at rest, over the feet: nothing.
+        let w = h.wrench(
+            [0.3, 0.0, 0.7],
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0; 3],
+            [0.0; 3],
+            feet,
+        );
+        assert!(w.iter().all(|v| v.abs() < 1e-12), "{w:?}");
+        // Pitched forward by 0.5 rad about y (up axis toward +x), 0.2 m behind the feet,
+        // moving backwards and pitching further forward.
+        let (s, c) = (0.25f64.sin(), 0.25f64.cos());
+        let w = h.wrench(
+            [0.1, 0.0, 0.7],
+            [c, 0.0, s, 0.0],
+            [-0.5, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            feet,
+        );
+        assert!((w[0] - (200.0 * 0.2 + 20.0 * 0.5)).abs() < 1e-9, "{w:?}");
+        assert!(w[1].abs() < 1e-12 && w[2] == 0.0 && w[5] == 0.0, "{w:?}");
+        // Torque about -y (pitching back): stiffness * sin(0.5) plus the damping of the
+        // world pitch rate (body y is world y here).
+        assert!(
+            (w[4] - (-100.0 * 0.5f64.sin() - 10.0)).abs() < 1e-9,
+            "{w:?}"
+        );
+        assert!(w[3].abs() < 1e-9, "{w:?}");
+    }
+
+    #[test]
+    fn a_negative_harness_gain_is_an_error_naming_it() {
+        let mut fc = ForceCurriculum::default();
+        fc.harness = Some(Harness {
+            tilt_stiffness: 1.0,
+            tilt_damping: 1.0,
+            center_stiffness: -1.0,
+            center_damping: 1.0,
+        });
+        let err = fc.validate(1.0).unwrap_err().to_string();
+        assert!(
+            err.contains("recover.force_curriculum.harness.center_stiffness"),
+            "{err}"
+        );
     }
 }

@@ -860,8 +860,8 @@ impl Slot {
         }
     }
 
-    /// HoST's upward force on the base while it rises (set by the VecEnv's curriculum), plus
-    /// the `perturbation` where there is one.
+    /// HoST's upward force on the base while it rises (set by the VecEnv's curriculum) and the
+    /// harness beside it where one is set, plus the `perturbation` where there is one.
     fn apply_lift(&mut self, sh: &Shared) {
         let pelvis = sh.g1.layout.pelvis;
         let fc = &sh.cfg.recover.force_curriculum;
@@ -878,12 +878,30 @@ impl Slot {
             } else {
                 0.0
             };
+        // The lift along z, and the harness scaled by this env's share of the initial force.
+        let mut lift = [0.0, 0.0, f, 0.0, 0.0, 0.0];
+        if let Some(h) = fc.harness
+            && f > 0.0
+        {
+            let initial = fc.initial_share * sh.g1.layout.mass * 9.81;
+            let share = if initial > 0.0 { f / initial } else { 0.0 };
+            let w = h.wrench(
+                st.base_pos,
+                st.base_quat,
+                st.base_lin_vel_world,
+                st.base_ang_vel,
+                st.feet_pos,
+            );
+            for (l, w) in lift.iter_mut().zip(w) {
+                *l += share * w;
+            }
+        }
         let xfrc = self.sim.data_mut().xfrc_applied_mut();
-        xfrc[pelvis] = [0.0, 0.0, f, 0.0, 0.0, 0.0];
+        xfrc[pelvis] = lift;
         if !self.perturbation.is_empty() {
             for (b, (row, w)) in xfrc.iter_mut().zip(&self.perturbation).enumerate() {
-                let base = if b == pelvis { f } else { 0.0 };
-                *row = [w[0], w[1], w[2] + base, w[3], w[4], w[5]];
+                let base = if b == pelvis { lift } else { [0.0; 6] };
+                *row = std::array::from_fn(|k| w[k] + base[k]);
             }
         }
     }

@@ -744,6 +744,57 @@ fn clip_starts_take_the_stand_up_poses_at_rest_and_are_kept_out_of_the_recovery_
 }
 
 #[test]
+fn the_harness_acts_with_the_lift_on_the_pelvis() {
+    // `recover.force_curriculum.harness`: beside the lift, a righting torque and a force
+    // toward the feet on the pelvis, at the whole gains while the env has its whole force.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.min_uprightness = -2.0; // lift whatever the posture
+    let h = ahc_env::config::Harness {
+        tilt_stiffness: 150.0,
+        tilt_damping: 30.0,
+        center_stiffness: 400.0,
+        center_damping: 60.0,
+    };
+    cfg.recover.force_curriculum.harness = Some(h);
+    let n = 2;
+    let mut env = VecEnv::new(cfg, n, 1, 4).unwrap();
+    env.step(&vec![0.0f32; n * 20]).unwrap();
+    let st = env.slots()[0].sim.state().clone();
+    // Set before this step from the state after it; step once more and compare.
+    env.step(&vec![0.0f32; n * 20]).unwrap();
+    let want = h.wrench(
+        st.base_pos,
+        st.base_quat,
+        st.base_lin_vel_world,
+        st.base_ang_vel,
+        st.feet_pos,
+    );
+    let pelvis = env.slots()[0]
+        .sim
+        .data()
+        .xfrc_applied()
+        .iter()
+        .copied()
+        .max_by(|a, b| a[2].total_cmp(&b[2]))
+        .unwrap();
+    let force = env.lift_force();
+    assert!(force > 100.0, "{force}");
+    assert!((pelvis[2] - force).abs() < 1e-9, "the lift: {pelvis:?}");
+    for k in [0, 1, 3, 4] {
+        assert!(
+            (pelvis[k] - want[k]).abs() < 1e-9,
+            "{k}: {pelvis:?} vs {want:?}"
+        );
+    }
+    assert!(
+        want[3].abs() + want[4].abs() > 1.0,
+        "a fallen start is tilted: {want:?}"
+    );
+}
+
+#[test]
 fn the_lift_fades_over_its_head_band() {
     // `recover.force_curriculum.head_band = [lo, hi]`: the whole force with the head at lo or
     // below, none at hi or above, linear between (fallen starts, which lie with the head low).
