@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::EnvError;
 
 /// Ranges of the velocity command.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CommandConfig {
     /// Forward speed range [m/s].

@@ -19,7 +19,7 @@ use crate::terms::recover::RecoverTermParams;
 use crate::terms::walk::WalkTermParams;
 
 /// The two behaviors.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum TaskKind {
     /// Walking on velocity commands.
@@ -29,7 +29,7 @@ pub enum TaskKind {
 }
 
 /// Where the envs live.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SceneKind {
     /// A plane (stage 1).
@@ -42,7 +42,7 @@ pub enum SceneKind {
 }
 
 /// Settings of the walking task.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct WalkConfig {
     /// Episode length [s].
@@ -98,7 +98,7 @@ impl Default for WalkConfig {
 /// HoST's upward-force curriculum: an upward force on the base while the robot is rising. Each
 /// env has its own force; when the mean final head height of the envs resetting in one step
 /// passes `head_height`, each of those envs loses `step` newtons.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ForceCurriculum {
     pub enabled: bool,
@@ -139,8 +139,10 @@ pub struct ForceCurriculum {
 /// torque `tilt_stiffness * (z_b x z_w) - tilt_damping * w_xy` (`z_b` the pelvis's up axis,
 /// so the righting torque is `tilt_stiffness * sin(tilt)`; `w_xy` its world angular
 /// velocity's horizontal part) and force `center_stiffness * (p_feet - p_base)_xy -
-/// center_damping * v_base_xy` (`p_feet` the mean of the two soles).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// center_damping * v_base_xy` (`p_feet` the mean of the two soles) plus
+/// `-vertical_damping * v_base_z`. The damping terms act only on fast motion: a policy that
+/// moves slowly gets almost no help from them, so what it learns under them holds without.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Harness {
     /// [N m / rad]
@@ -151,6 +153,9 @@ pub struct Harness {
     pub center_stiffness: f64,
     /// [N s / m]
     pub center_damping: f64,
+    /// [N s / m], 0 when not given.
+    #[serde(default)]
+    pub vertical_damping: f64,
 }
 
 impl Harness {
@@ -171,7 +176,7 @@ impl Harness {
         [
             self.center_stiffness * (mid(0) - base_pos[0]) - self.center_damping * base_vel[0],
             self.center_stiffness * (mid(1) - base_pos[1]) - self.center_damping * base_vel[1],
-            0.0,
+            -self.vertical_damping * base_vel[2],
             // up x (0, 0, 1) = (up_y, -up_x, 0)
             self.tilt_stiffness * up[1] - self.tilt_damping * w[0],
             -self.tilt_stiffness * up[0] - self.tilt_damping * w[1],
@@ -212,6 +217,7 @@ impl ForceCurriculum {
                 ("tilt_damping", h.tilt_damping),
                 ("center_stiffness", h.center_stiffness),
                 ("center_damping", h.center_damping),
+                ("vertical_damping", h.vertical_damping),
             ] {
                 if !nonneg(v) {
                     return Err(EnvError::config(
@@ -253,7 +259,9 @@ impl Default for ForceCurriculum {
 }
 
 /// When the force curriculum changes an env's force (on that env's reset).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ForceRule {
     /// HoST's: when the mean final head height of the envs resetting in one step passes
@@ -301,7 +309,7 @@ pub type ClipCurriculum = LevelCurriculum<ClipPhaseLevel>;
 
 /// The clip curriculum's defaults: off; from level 0.25 (the last quarter of the way up),
 /// 0.05 per window, further down at 35 % success, back up below 15 %.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, schemars::JsonSchema)]
 pub struct ClipPhaseLevel;
 
 impl LevelDefaults for ClipPhaseLevel {
@@ -312,7 +320,7 @@ impl LevelDefaults for ClipPhaseLevel {
 }
 
 /// Settings of the recovery task (HoST's set-up).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RecoverConfig {
     /// Episode length [s] (HoST: 10).
@@ -420,7 +428,7 @@ impl RecoverConfig {
 }
 
 /// Everything an environment needs.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EnvConfig {
     pub task: TaskKind,
@@ -688,6 +696,7 @@ mod tests {
             tilt_damping: 10.0,
             center_stiffness: 200.0,
             center_damping: 20.0,
+            vertical_damping: 30.0,
         };
         let feet = [[0.3, 0.1, 0.0], [0.3, -0.1, 0.0]];
         // Upright, at rest, over the feet: nothing.
@@ -700,17 +709,18 @@ mod tests {
         );
         assert!(w.iter().all(|v| v.abs() < 1e-12), "{w:?}");
         // Pitched forward by 0.5 rad about y (up axis toward +x), 0.2 m behind the feet,
-        // moving backwards and pitching further forward.
+        // moving backwards and up and pitching further forward.
         let (s, c) = (0.25f64.sin(), 0.25f64.cos());
         let w = h.wrench(
             [0.1, 0.0, 0.7],
             [c, 0.0, s, 0.0],
-            [-0.5, 0.0, 0.0],
+            [-0.5, 0.0, 0.4],
             [0.0, 1.0, 0.0],
             feet,
         );
         assert!((w[0] - (200.0 * 0.2 + 20.0 * 0.5)).abs() < 1e-9, "{w:?}");
-        assert!(w[1].abs() < 1e-12 && w[2] == 0.0 && w[5] == 0.0, "{w:?}");
+        assert!(w[1].abs() < 1e-12 && w[5] == 0.0, "{w:?}");
+        assert!((w[2] + 30.0 * 0.4).abs() < 1e-12, "rising is damped: {w:?}");
         // Torque about -y (pitching back): stiffness * sin(0.5) plus the damping of the
         // world pitch rate (body y is world y here).
         assert!(
@@ -728,6 +738,7 @@ mod tests {
             tilt_damping: 1.0,
             center_stiffness: -1.0,
             center_damping: 1.0,
+            vertical_damping: 0.0,
         });
         let err = fc.validate(1.0).unwrap_err().to_string();
         assert!(

@@ -21,7 +21,7 @@ use crate::config::TaskKind;
 use crate::error::EnvError;
 
 /// Which evaluation patch and protocol the envs of an eval-scene `VecEnv` run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EvalSceneConfig {
     /// The patch every env starts on (flat = the paper's plane).

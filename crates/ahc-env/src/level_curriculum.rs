@@ -20,7 +20,7 @@ pub trait LevelDefaults {
 
 /// A curriculum's settings: off or on, the level it starts at and its [`LevelRule`]. `K`
 /// gives the defaults of the use (config files may leave any field out).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default, bound = "")]
 pub struct LevelCurriculum<K: LevelDefaults> {
     pub enabled: bool,

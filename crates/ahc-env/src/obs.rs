@@ -53,7 +53,7 @@ pub const PRIVILEGED_LAYOUT: [(&str, usize); 8] = [
 ];
 
 /// Observation scales (legged_gym's defaults).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObsScales {
     /// Base angular velocity [per rad/s].
@@ -84,7 +84,7 @@ impl Default for ObsScales {
 }
 
 /// Uniform noise half-widths added to the proprioception, in the unscaled units.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObsNoise {
     /// Off switch for all of it.

@@ -15,7 +15,7 @@ use crate::error::EnvError;
 use crate::level_curriculum::{LevelCurriculum, LevelDefaults};
 
 /// One randomized quantity: on/off and its uniform range.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Uniform {
     pub enabled: bool,
@@ -58,7 +58,7 @@ pub type RandomizationCurriculum = LevelCurriculum<RandomizationLevel>;
 
 /// The randomization curriculum's defaults: off; from level 0 (the nominal robot), 0.1 per
 /// window, wider at 80 % success, narrower below 50 %.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, schemars::JsonSchema)]
 pub struct RandomizationLevel;
 
 impl LevelDefaults for RandomizationLevel {
@@ -69,7 +69,7 @@ impl LevelDefaults for RandomizationLevel {
 }
 
 /// Random pushes: a velocity kick of the base every `interval` seconds.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PushConfig {
     pub enabled: bool,
@@ -90,7 +90,7 @@ impl Default for PushConfig {
 }
 
 /// The paper's table "Domain Randomization Settings".
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RandomizationConfig {
     /// Coefficient of restitution of the ground [-].

@@ -756,6 +756,7 @@ fn the_harness_acts_with_the_lift_on_the_pelvis() {
         tilt_damping: 30.0,
         center_stiffness: 400.0,
         center_damping: 60.0,
+        vertical_damping: 60.0,
     };
     cfg.recover.force_curriculum.harness = Some(h);
     let n = 2;
@@ -781,7 +782,10 @@ fn the_harness_acts_with_the_lift_on_the_pelvis() {
         .unwrap();
     let force = env.lift_force();
     assert!(force > 100.0, "{force}");
-    assert!((pelvis[2] - force).abs() < 1e-9, "the lift: {pelvis:?}");
+    assert!(
+        (pelvis[2] - force - want[2]).abs() < 1e-9,
+        "the lift: {pelvis:?}"
+    );
     for k in [0, 1, 3, 4] {
         assert!(
             (pelvis[k] - want[k]).abs() < 1e-9,

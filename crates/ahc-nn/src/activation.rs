@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// In TOML: `activation = "elu"`, `activation = "tanh"` or
 /// `activation = { leaky_relu = { slope = 0.2 } }`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Activation {
     /// `x` for `x > 0`, `exp(x) - 1` otherwise (alpha 1). C1-smooth, so finite differences of

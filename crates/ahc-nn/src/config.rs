@@ -10,7 +10,7 @@ use crate::activation::Activation;
 use crate::error::{NnError, Result};
 
 /// Hidden sizes and activations of every network of AHC.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NetConfig {
     /// Teacher history encoder hidden sizes (paper: 1024-512-128).

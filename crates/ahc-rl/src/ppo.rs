@@ -13,7 +13,7 @@ use crate::gae::gae;
 use crate::storage::{RolloutStorage, Transition};
 
 /// The paper's PPO settings (appendix B) and rsl_rl's defaults where the paper is silent.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PpoConfig {
     /// Adam learning rate (initial, when adaptive).

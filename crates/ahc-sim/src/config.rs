@@ -14,7 +14,7 @@ use crate::robot::{self, GainGroup, NUM_JOINTS};
 
 /// Which geoms collide (mjlab's three set-ups). Recovery needs [`Collisions::Full`]: a fallen body
 /// touches the ground with torso, arms and knees.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Collisions {
     /// Every collision geom against the ground and each other (self-collision on).
@@ -26,7 +26,7 @@ pub enum Collisions {
 }
 
 /// Kp [N m/rad] and Kd [N m s/rad] of one gain group.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Gains {
     /// Stiffness [N m/rad].
     pub kp: f64,
@@ -35,7 +35,7 @@ pub struct Gains {
 }
 
 /// The paper's table "PD gains".
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PdGains {
     pub hip: Gains,
@@ -77,7 +77,7 @@ impl PdGains {
 }
 
 /// Limits past which an environment counts as diverged and is reset.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DivergenceLimits {
     /// Largest plausible joint speed [rad/s] (motors peak at 37; tasks terminate far below,
@@ -100,7 +100,9 @@ impl Default for DivergenceLimits {
 }
 
 /// How a policy action `a` becomes the joint targets of a policy step.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ActionMode {
     /// `q_target = q_default + alpha * a`: the paper's Eq. 3 (read as a PD law).
@@ -137,7 +139,7 @@ impl ActionMode {
 }
 
 /// Everything the simulator needs to build and step the G1.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimConfig {
     /// Path of mjlab's `g1.xml`; empty = the copy that `make setup` installs under `.deps/`

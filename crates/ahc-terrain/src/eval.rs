@@ -37,7 +37,7 @@ use crate::terrain::{ORIGIN_SQUARE, Patch, Terrain, origin_of};
 pub const EVAL_KINDS: [TerrainKind; 4] = TerrainKind::ALL;
 
 /// Which evaluation the terrain is built for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum EvalTask {
     /// Walk across the patch along +x.
@@ -47,7 +47,7 @@ pub enum EvalTask {
 }
 
 /// Configuration of the evaluation strip; `Default` is the paper's setup.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EvalTerrainConfig {
     /// Side of each square evaluation patch \[m\] (paper: 8.0).

@@ -24,7 +24,7 @@ use crate::terrain::{ORIGIN_SQUARE, Patch, Terrain, origin_of};
 pub const MAX_VERTICES: usize = 64 << 20;
 
 /// Configuration of the training grid; `Default` is the paper's grid.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct TerrainGridConfig {
     /// Number of difficulty levels, laid out along x (paper: 10).

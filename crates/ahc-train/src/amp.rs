@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::tensors::{t2, vals};
 
 /// AMP settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AmpConfig {
     pub enabled: bool,

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::run_setup::read_config;
 use crate::teacher_run::{Preset, TrainConfig};
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DistillConfig {
     /// Which preset the values started from (informative).

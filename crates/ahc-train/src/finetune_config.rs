@@ -15,7 +15,7 @@ use crate::shared_ac::CriticMode;
 use crate::teacher_run::{Preset, TrainConfig};
 
 /// Gradient surgery between the walk and recover actor gradients.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SurgeryMode {
     /// Plain sum (the "noPC" ablation).
@@ -73,7 +73,7 @@ impl Ablation {
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FinetuneConfig {
     pub preset: String,

@@ -24,6 +24,7 @@ pub mod distill_loss;
 pub mod export;
 pub mod finetune;
 pub mod finetune_config;
+pub mod overrides;
 pub mod ppo_loss;
 pub mod run_setup;
 pub mod shared_ac;

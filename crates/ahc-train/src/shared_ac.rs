@@ -28,7 +28,9 @@ use crate::ppo_loss::{ppo_loss, sample_actions};
 use crate::tensors::{t2, vals};
 
 /// Whether the critics are per behavior or one shared by both tasks (the paper's ablation).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum CriticMode {
     /// One critic set per behavior, stepped locally (the paper's "BC").

@@ -27,7 +27,7 @@ use crate::run_setup::{
 use crate::teacher_ac::{TeacherAc, teacher};
 
 /// Everything a teacher run needs; written to `config.toml` in the run directory.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrainConfig {
     /// Which preset the values started from (informative).
@@ -190,42 +190,6 @@ impl TrainConfig {
         }
         Ok(())
     }
-}
-
-/// Applies `key=value` overrides (dotted keys, TOML values: `ppo.learning_rate=3e-4`,
-/// `env.walk.scales.collision=0`, `num_envs=128`) to a config; errors name the key.
-pub fn apply_overrides<C>(cfg: &C, sets: &[String]) -> Result<C, String>
-where
-    C: Serialize + serde::de::DeserializeOwned,
-{
-    let mut value = toml::Value::try_from(cfg).map_err(|e| e.to_string())?;
-    for s in sets {
-        let (key, raw) = s
-            .split_once('=')
-            .ok_or_else(|| format!("--set {s}: expected key=value"))?;
-        // A TOML value (number, bool, array, quoted string), else the raw text as a string.
-        let parsed = toml::from_str::<toml::Table>(&format!("v = {raw}"))
-            .ok()
-            .and_then(|t| t.get("v").cloned())
-            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
-        let mut node = &mut value;
-        let parts: Vec<&str> = key.split('.').collect();
-        for (i, p) in parts.iter().enumerate() {
-            let table = node
-                .as_table_mut()
-                .ok_or_else(|| format!("--set {key}: '{p}' is not inside a table"))?;
-            if i + 1 == parts.len() {
-                table.insert(p.to_string(), parsed.clone());
-                break;
-            }
-            node = table
-                .entry(p.to_string())
-                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        }
-    }
-    value
-        .try_into()
-        .map_err(|e: toml::de::Error| format!("--set: {e}"))
 }
 
 /// What a finished (or interrupted) run reports.

@@ -36,6 +36,31 @@ fn listed_subcommands(help: &str) -> Vec<String> {
 }
 
 #[test]
+fn train_lists_its_keys_with_the_overridden_values_and_trains_nothing() {
+    let (ok, out, err) = ahc(&[
+        "train",
+        "--task",
+        "walk",
+        "--set",
+        "ppo.learning_rate=0.0005",
+        "--list-keys",
+    ]);
+    assert!(ok, "{err}");
+    let row = |key: &str| {
+        out.lines()
+            .find(|l| l.split_whitespace().next() == Some(key))
+            .unwrap_or_else(|| panic!("{key} not listed:\n{out}"))
+            .to_string()
+    };
+    let lr = row("ppo.learning_rate");
+    assert!(lr.contains("float") && lr.contains("0.0005"), "{lr}");
+    assert!(row("num_envs").contains("integer"), "{}", row("num_envs"));
+    assert!(out.lines().count() > 150, "{} keys", out.lines().count());
+    let (ok, _, err) = ahc(&["train", "--task", "walk", "--list-keys", "--resume", "x"]);
+    assert!(!ok && err.contains("--resume"), "{err}");
+}
+
+#[test]
 fn every_subcommand_has_help_and_a_readme_row() {
     let (ok, out, _) = ahc(&["--help"]);
     assert!(ok);

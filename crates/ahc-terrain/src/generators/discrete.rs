@@ -20,7 +20,7 @@ use crate::rng::{TerrainRng, uniform};
 const PLACEMENT_TRIES: usize = 64;
 
 /// Parameters of the training discrete-block generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DiscreteParams {
     /// Number of blocks per patch (paper: 20).

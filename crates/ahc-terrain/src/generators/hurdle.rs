@@ -16,7 +16,7 @@ use crate::error::{TerrainError, in_range, non_negative, ordered, positive};
 use crate::heightfield::HeightField;
 
 /// Parameters of the training hurdle generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct HurdleParams {
     /// Bar height at difficulty 0 \[m\] (our choice: 0.02).

@@ -30,7 +30,7 @@ pub use hurdle::HurdleParams;
 pub use slope::SlopeParams;
 
 /// The four training terrain types of the paper.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum TerrainKind {
     /// Plane at height 0.

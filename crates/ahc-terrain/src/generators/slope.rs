@@ -20,7 +20,7 @@ use crate::error::{TerrainError, in_range, non_negative};
 use crate::heightfield::HeightField;
 
 /// Parameters of the training slope generator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SlopeParams {
     /// Slope angle at difficulty 1 \[deg\] (paper: 16.6).

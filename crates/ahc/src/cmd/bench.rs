@@ -166,7 +166,8 @@ fn learn_metric(task: ahc_env::TaskKind) -> (&'static str, &'static str) {
 }
 
 fn bench_learn(a: LearnArgs) -> Result<()> {
-    use ahc_train::teacher_run::{Preset, TrainConfig, apply_overrides, train_until};
+    use ahc_train::overrides::apply_overrides;
+    use ahc_train::teacher_run::{Preset, TrainConfig, train_until};
     let task: ahc_env::TaskKind = a.task.into();
     let mut sets = a.sets.clone();
     sets.push("iterations=1000000".into());

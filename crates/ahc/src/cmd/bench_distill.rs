@@ -11,7 +11,8 @@ use std::path::PathBuf;
 
 use ahc_train::distill::distill;
 use ahc_train::distill_config::DistillConfig;
-use ahc_train::teacher_run::{Preset, apply_overrides};
+use ahc_train::overrides::apply_overrides;
+use ahc_train::teacher_run::Preset;
 use anyhow::{Result, anyhow};
 
 use super::bench_finetune::{mean_after_first, start_bench};

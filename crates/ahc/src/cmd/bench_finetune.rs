@@ -18,7 +18,8 @@ use std::process::Command;
 
 use ahc_train::finetune::finetune;
 use ahc_train::finetune_config::FinetuneConfig;
-use ahc_train::teacher_run::{Preset, apply_overrides};
+use ahc_train::overrides::apply_overrides;
+use ahc_train::teacher_run::Preset;
 use anyhow::{Result, anyhow};
 
 use super::pipeline::{Plan, run_stages};

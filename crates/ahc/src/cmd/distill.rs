@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use ahc_train::distill::distill;
 use ahc_train::distill_config::DistillConfig;
-use ahc_train::teacher_run::apply_overrides;
+use ahc_train::overrides::apply_overrides;
 use anyhow::{Result, anyhow};
 
 use super::train::PresetArg;

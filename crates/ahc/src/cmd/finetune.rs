@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use ahc_train::finetune::finetune;
 use ahc_train::finetune_config::{Ablation, FinetuneConfig};
-use ahc_train::teacher_run::apply_overrides;
+use ahc_train::overrides::apply_overrides;
 use anyhow::{Result, anyhow};
 
 use super::train::PresetArg;

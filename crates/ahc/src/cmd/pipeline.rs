@@ -21,8 +21,9 @@ use ahc_train::distill::distill;
 use ahc_train::distill_config::DistillConfig;
 use ahc_train::finetune::finetune;
 use ahc_train::finetune_config::FinetuneConfig;
+use ahc_train::overrides::apply_overrides;
 use ahc_train::run_setup::read_config;
-use ahc_train::teacher_run::{Preset, TrainConfig, apply_overrides, train_until};
+use ahc_train::teacher_run::{Preset, TrainConfig, train_until};
 use anyhow::{Result, anyhow};
 
 use super::train::PresetArg;

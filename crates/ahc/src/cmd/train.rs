@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use ahc_train::teacher_run::{Preset, TrainConfig, apply_overrides, train};
+use ahc_train::overrides::apply_overrides;
+use ahc_train::teacher_run::{Preset, TrainConfig, train};
 use anyhow::{Result, anyhow};
 
 use super::env::Task;
@@ -49,6 +50,10 @@ pub struct Args {
     /// Continue the run in this directory from its newest checkpoint (with its own config).
     #[arg(long, conflicts_with_all = ["config", "out", "motions", "init_from"])]
     resume: Option<PathBuf>,
+    /// Print every key --set takes (type, value in this task's preset, or --config, after the
+    /// --set overrides, and the first line of its doc) instead of training.
+    #[arg(long, conflicts_with_all = ["resume", "out", "motions", "init_from"])]
+    list_keys: bool,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -77,6 +82,11 @@ pub fn run(a: Args) -> Result<()> {
     }
     let mut cfg = apply_overrides(&base, &sets).map_err(|e| anyhow!(e))?;
     cfg.env.task = task;
+    if a.list_keys {
+        let keys = ahc_train::overrides::list_keys(&cfg).map_err(|e| anyhow!(e))?;
+        print!("{}", ahc_train::overrides::keys_table(&keys));
+        return Ok(());
+    }
     if let Some(dir) = &a.motions {
         let abs =
             std::fs::canonicalize(dir).map_err(|e| anyhow!("--motions {}: {e}", dir.display()))?;

@@ -87,7 +87,7 @@ use crate::terms::walk;
 pub use tolerance::f_tol;
 
 /// Parameters of the recovery terms; the defaults are the paper's (HoST's where it gives none).
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RecoverTermParams {
     /// `h_stage1` [m]: `style_ang_vel_xy` (and the optional thigh gate) is on above this base

@@ -2,7 +2,7 @@
 
 /// Parameters of the walking terms. Defaults are the paper's values where it prints them,
 /// legged_gym's otherwise.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct WalkTermParams {
     /// Width of both tracking kernels [(m/s)^2 for `track_lin_vel`, (rad/s)^2 for
