@@ -21,7 +21,8 @@ impl Metrics {
     /// Opens `dir/metrics.csv` for a run whose next iteration is `start` (0: a new run), and a
     /// new event file in `dir/tb`. On resume, rows of iteration `start` and later (logged
     /// after the newest checkpoint, before a kill) and a half-written last line are dropped
-    /// first, so every iteration appears once.
+    /// first, and so are the events of those iterations in the earlier event files
+    /// ([`crate::tensorboard::rewind`]), so every iteration appears once in each.
     pub fn open(dir: &Path, start: u64) -> Result<Self, RunError> {
         let csv_path = dir.join("metrics.csv");
         let columns = match std::fs::read_to_string(&csv_path) {
@@ -42,6 +43,7 @@ impl Metrics {
             .append(true)
             .open(&csv_path)
             .map_err(|e| RunError::io(&csv_path, e))?;
+        crate::tensorboard::rewind(&dir.join("tb"), start)?;
         Ok(Self {
             csv,
             csv_path,
@@ -180,6 +182,39 @@ mod tests {
         let cols = read_csv(&dir.join("metrics.csv")).unwrap();
         assert_eq!(cols["iteration"], vec![0.0, 1.0]);
         assert_eq!(cols["b"], vec![2.0, 4.0]);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn resume_rewinds_the_tensorboard_events_as_the_csv() {
+        let dir = std::env::temp_dir().join(format!("ahc-metrics-tb-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let row = |a: f64| BTreeMap::from([("a".to_string(), a)]);
+        let mut m = Metrics::open(&dir, 0).unwrap();
+        for it in 0..4 {
+            m.log(it, &row(it as f64)).unwrap();
+        }
+        drop(m);
+        // The newest checkpoint was after iteration 1: iterations 2 and 3 are logged again.
+        let mut m = Metrics::open(&dir, 2).unwrap();
+        for it in 2..4 {
+            m.log(it, &row(10.0 + it as f64)).unwrap();
+        }
+        let mut steps = Vec::new();
+        for f in std::fs::read_dir(dir.join("tb")).unwrap() {
+            for r in crate::tensorboard::read_records(&f.unwrap().path()).unwrap() {
+                if let Some((step, true)) = crate::tensorboard::event_step(&r) {
+                    steps.push(step);
+                }
+            }
+        }
+        steps.sort_unstable();
+        assert_eq!(
+            steps,
+            vec![0, 1, 2, 3],
+            "each iteration once over the event files"
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -61,6 +61,17 @@ fn event(wall_time: f64, step: i64, body: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> 
     e
 }
 
+/// One TFRecord: length, its CRC, the payload, its CRC.
+fn framed(data: &[u8]) -> Vec<u8> {
+    let len = (data.len() as u64).to_le_bytes();
+    let mut buf = Vec::with_capacity(data.len() + 16);
+    buf.extend_from_slice(&len);
+    buf.extend_from_slice(&masked_crc(&len).to_le_bytes());
+    buf.extend_from_slice(data);
+    buf.extend_from_slice(&masked_crc(data).to_le_bytes());
+    buf
+}
+
 /// Appends scalar events to `events.out.tfevents.<time>.ahc` in a folder.
 pub struct EventWriter {
     file: File,
@@ -86,15 +97,9 @@ impl EventWriter {
     }
 
     fn record(&mut self, data: &[u8]) -> Result<(), RunError> {
-        let len = (data.len() as u64).to_le_bytes();
-        let mut buf = Vec::with_capacity(data.len() + 16);
-        buf.extend_from_slice(&len);
-        buf.extend_from_slice(&masked_crc(&len).to_le_bytes());
-        buf.extend_from_slice(data);
-        buf.extend_from_slice(&masked_crc(data).to_le_bytes());
         // One write per record: a kill leaves at most a truncated last record, which readers skip.
         self.file
-            .write_all(&buf)
+            .write_all(&framed(data))
             .map_err(|e| RunError::io(&self.path, e))
     }
 
@@ -159,6 +164,81 @@ pub fn read_records(path: &Path) -> Result<Vec<Vec<u8>>, RunError> {
     Ok(out)
 }
 
+/// The `step` (field 2) of an `Event` record and whether it has a `summary` (field 5);
+/// None for a record that does not parse.
+pub fn event_step(data: &[u8]) -> Option<(i64, bool)> {
+    let mut at = 0;
+    let varint = |at: &mut usize| -> Option<u64> {
+        let mut v = 0u64;
+        for shift in (0..64).step_by(7) {
+            let b = *data.get(*at)?;
+            *at += 1;
+            v |= u64::from(b & 0x7f) << shift;
+            if b & 0x80 == 0 {
+                return Some(v);
+            }
+        }
+        None
+    };
+    let (mut step, mut summary) = (0, false);
+    while at < data.len() {
+        let tag = varint(&mut at)?;
+        match (tag >> 3, tag & 7) {
+            (2, 0) => step = varint(&mut at)? as i64,
+            (_, 0) => {
+                varint(&mut at)?;
+            }
+            (_, 1) => at += 8,
+            (field, 2) => {
+                summary |= field == 5;
+                at += usize::try_from(varint(&mut at)?).ok()?;
+            }
+            (_, 5) => at += 4,
+            _ => return None,
+        }
+    }
+    (at == data.len()).then_some((step, summary))
+}
+
+/// Rewinds the event files of `dir` (a run's `tb`) to the iterations before `start`, as a
+/// resume rewinds metrics.csv: each file's scalar events of step `start` or later (logged
+/// after the newest checkpoint) and a torn last record are dropped, the file rewritten
+/// atomically where that changes it. Events without a summary (the file version) stay.
+pub fn rewind(dir: &Path, start: u64) -> Result<(), RunError> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(RunError::io(dir, e)),
+    };
+    for entry in entries {
+        let path = entry.map_err(|e| RunError::io(dir, e))?.path();
+        let is_events = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| n.starts_with("events.out.tfevents."));
+        if !is_events {
+            continue;
+        }
+        let size = std::fs::metadata(&path)
+            .map_err(|e| RunError::io(&path, e))?
+            .len();
+        let mut out = Vec::new();
+        for data in read_records(&path)? {
+            let keep = match event_step(&data) {
+                Some((step, true)) => step < start as i64,
+                _ => true, // the file-version event, or a record this reader does not know
+            };
+            if keep {
+                out.extend_from_slice(&framed(&data));
+            }
+        }
+        if out.len() as u64 != size {
+            ahc_atomic::replace(&path, &out)?;
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -179,6 +259,51 @@ mod tests {
         assert!(recs[0].windows(13).any(|x| x == b"brain.Event:2"));
         assert!(recs[1].windows(11).any(|x| x == b"walk/return"));
         assert!(recs[1].windows(4).any(|x| x == 1.5f32.to_le_bytes()));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn rewind_drops_the_events_past_the_checkpoint_and_a_torn_tail() {
+        let dir = std::env::temp_dir().join(format!("ahc-tb-rewind-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut w = EventWriter::create(&dir).unwrap();
+        for step in 0..5 {
+            w.scalars(step, &[("a".into(), step as f64)]).unwrap();
+        }
+        drop(w);
+        let file = std::fs::read_dir(&dir)
+            .unwrap()
+            .next()
+            .unwrap()
+            .unwrap()
+            .path();
+        // Killed in the middle of a record.
+        let mut bytes = std::fs::read(&file).unwrap();
+        bytes.extend_from_slice(&[7, 0, 0]);
+        std::fs::write(&file, &bytes).unwrap();
+        let steps = |p: &Path| -> Vec<(i64, bool)> {
+            read_records(p)
+                .unwrap()
+                .iter()
+                .map(|r| event_step(r).unwrap())
+                .collect()
+        };
+        rewind(&dir, 3).unwrap();
+        let file_version = (0, false);
+        assert_eq!(
+            steps(&file),
+            vec![file_version, (0, true), (1, true), (2, true)]
+        );
+        let kept = std::fs::read(&file).unwrap();
+        rewind(&dir, 3).unwrap();
+        assert_eq!(
+            std::fs::read(&file).unwrap(),
+            kept,
+            "a second rewind changes nothing"
+        );
+        rewind(&dir, 0).unwrap();
+        assert_eq!(steps(&file), vec![file_version], "the file version stays");
+        rewind(&dir.join("missing"), 0).unwrap();
         std::fs::remove_dir_all(&dir).ok();
     }
 }
