@@ -3,45 +3,82 @@
 
 use std::time::{Duration, Instant};
 
-use crate::error::ExchangeError;
+use crate::error::{ExchangeError, Op};
 use crate::exchange::Exchange;
 use crate::thread_group::ThreadGroup;
 
-/// Mean wall time of one gather + broadcast round trip of `floats` `f32` over `reps`
-/// repetitions (at least 1), after one untimed warm-up round and a barrier. Every rank of the
-/// group must call it with the same arguments; each returns its own measurement (rank 0's is
-/// the one to report: it waits for every gradient).
+/// Mean wall time of one gather + broadcast round trip of `floats` (at least 1) `f32` over
+/// `reps` repetitions (at least 1), after one untimed warm-up round and a barrier. Every rank
+/// of the group must call it with the same arguments; each returns its own measurement (rank
+/// 0's is the one to report: it waits for every gradient). Every round is checked: rank 0
+/// must gather each rank's own vector in rank order, and every rank must receive rank 0's
+/// parameters, else [`ExchangeError::WrongData`] (a fast exchange that loses data is no
+/// result).
 pub fn bench_roundtrip(
     ex: &mut dyn Exchange,
     floats: usize,
     reps: usize,
 ) -> Result<Duration, ExchangeError> {
-    let reps = reps.max(1);
-    let rank = ex.rank() as f32;
-    let gradient: Vec<f32> = (0..floats)
-        .map(|i| (i % 997) as f32 * 1e-3 + rank)
-        .collect();
+    let (reps, floats) = (reps.max(1), floats.max(1));
+    let gradient = gradient_of(ex.rank(), floats);
     let mut params = vec![0.5f32; floats];
-    roundtrip(ex, &gradient, &mut params)?;
+    roundtrip(ex, &gradient, &mut params, 0)?;
     ex.barrier()?;
     let start = Instant::now();
-    for _ in 0..reps {
-        roundtrip(ex, &gradient, &mut params)?;
+    for round in 1..=reps {
+        roundtrip(ex, &gradient, &mut params, round)?;
     }
     Ok(start.elapsed().div_f64(reps as f64))
+}
+
+/// Rank `rank`'s gradient: distinct per rank and along the vector.
+fn gradient_of(rank: usize, floats: usize) -> Vec<f32> {
+    (0..floats)
+        .map(|i| (i % 997) as f32 * 1e-3 + rank as f32)
+        .collect()
 }
 
 fn roundtrip(
     ex: &mut dyn Exchange,
     gradient: &[f32],
     params: &mut [f32],
+    round: usize,
 ) -> Result<(), ExchangeError> {
+    let rank = ex.rank();
+    let wrong = |op, detail: String| ExchangeError::WrongData { op, rank, detail };
     let gathered = ex.gather(gradient)?;
-    if let Some(last) = gathered.as_ref().and_then(|g| g.last()) {
-        // Rank 0 "steps": the new parameters carry data that came through the gather.
-        params[0] = last.first().copied().unwrap_or(0.0);
+    if let Some(all) = &gathered {
+        if all.len() != ex.size() {
+            return Err(wrong(
+                Op::Gather,
+                format!("{} vectors from {} ranks", all.len(), ex.size()),
+            ));
+        }
+        for (r, g) in all.iter().enumerate() {
+            if *g != gradient_of(r, gradient.len()) {
+                return Err(wrong(
+                    Op::Gather,
+                    format!("rank {r}'s vector, round {round}"),
+                ));
+            }
+        }
+        // Rank 0 "steps": the new parameters carry data that came through the gather and
+        // the round.
+        params[0] = all.last().map_or(0.0, |g| g[0]) + round as f32;
     }
-    ex.broadcast(params)
+    ex.broadcast(params)?;
+    let want = (ex.size() - 1) as f32 + round as f32;
+    let last = params[params.len() - 1];
+    if params[0] != want || (params.len() > 1 && last != 0.5) {
+        return Err(wrong(
+            Op::Broadcast,
+            format!(
+                "round {round}: parameters start {} and end {}, expected {want} and 0.5",
+                params[0], last
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// [`bench_roundtrip`] over a [`ThreadGroup`] of `n` threads (at least 1); rank 0's figure.
@@ -89,10 +126,58 @@ mod tests {
     use crate::Local;
 
     #[test]
-    fn bench_measures_a_positive_time_on_every_transport() {
+    fn bench_checks_every_round_and_measures_a_time_on_every_transport() {
         let local = bench_roundtrip(&mut Local, 10_000, 3).unwrap();
         assert!(local > Duration::ZERO);
-        let threads = bench_thread_group(2, 10_000, 3).unwrap();
-        assert!(threads > Duration::ZERO && threads < Duration::from_secs(5));
+        for n in [2, 3] {
+            let threads = bench_thread_group(n, 10_000, 3).unwrap();
+            assert!(threads > Duration::ZERO && threads < Duration::from_secs(5));
+        }
+        assert!(bench_thread_group(2, 1, 1).is_ok(), "a single float");
+    }
+
+    /// A transport whose broadcast drops the data (its buffers keep what they held).
+    struct DroppingBroadcast(Local);
+
+    impl Exchange for DroppingBroadcast {
+        fn rank(&self) -> usize {
+            0
+        }
+        fn size(&self) -> usize {
+            1
+        }
+        fn gather(&mut self, local: &[f32]) -> Result<Option<Vec<Vec<f32>>>, ExchangeError> {
+            self.0.gather(local)
+        }
+        fn broadcast(&mut self, buf: &mut [f32]) -> Result<(), ExchangeError> {
+            buf.fill(0.0);
+            Ok(())
+        }
+        fn all_reduce_sum(&mut self, buf: &mut [f64]) -> Result<(), ExchangeError> {
+            self.0.all_reduce_sum(buf)
+        }
+        fn gather_f64(&mut self, local: &[f64]) -> Result<Option<Vec<Vec<f64>>>, ExchangeError> {
+            self.0.gather_f64(local)
+        }
+        fn barrier(&mut self) -> Result<(), ExchangeError> {
+            self.0.barrier()
+        }
+    }
+
+    #[test]
+    fn a_transport_that_loses_data_is_an_error_not_a_time() {
+        let err = bench_roundtrip(&mut DroppingBroadcast(Local), 100, 2).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                ExchangeError::WrongData {
+                    op: Op::Broadcast,
+                    rank: 0,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("round 0"), "{err}");
     }
 }

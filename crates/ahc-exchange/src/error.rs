@@ -77,6 +77,10 @@ pub enum ExchangeError {
     /// The message is larger than an MPI count (a C int) can describe.
     #[error("{op}: {len} elements exceed MPI's element count limit ({max})")]
     TooLarge { op: Op, len: usize, max: usize },
+    /// A collective completed but delivered other values than were sent (found by
+    /// `bench_roundtrip`, which checks what every round carries).
+    #[error("{op} on rank {rank}: wrong data arrived ({detail})")]
+    WrongData { op: Op, rank: usize, detail: String },
     /// A worker thread of a helper (e.g. `bench_thread_group`) panicked.
     #[error("worker thread of rank {rank} panicked: {message}")]
     WorkerPanicked { rank: usize, message: String },
