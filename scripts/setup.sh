@@ -31,8 +31,9 @@ ok() {
 
 # System packages and other project-local wheels, each with its own idempotent script:
 # OpenMPI (ahc-exchange's mpi feature), EGL/Mesa and ffmpeg (ahc-render), Cyclone DDS for
-# the G1 bridge's loopback peer (ahc-g1), onnxruntime to check the ONNX export (ahc-onnx).
-for part in setup-mpi setup-render setup-dds setup-onnx; do
+# the G1 bridge's loopback peer (ahc-g1), onnxruntime to check the ONNX export (ahc-onnx),
+# TensorBoard's event reader to check the event files (ahc-run).
+for part in setup-mpi setup-render setup-dds setup-onnx setup-tb; do
   if [ $check_only = 1 ]; then "$ROOT/scripts/$part.sh" --check; else "$ROOT/scripts/$part.sh"; fi
 done
 

@@ -22,18 +22,20 @@ pub fn serial() -> MutexGuard<'static, ()> {
     LOCK.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-/// Installs the Cyclone DDS binding into .deps/py-dds (a no-op when present).
+/// Checks that the set-up (`make test` runs `scripts/setup-dds.sh`) put the Cyclone DDS binding
+/// into .deps/py-dds; a test installs nothing itself.
 pub fn ensure_py_dds() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         let script = root().join("scripts/setup-dds.sh");
         let status = Command::new("bash")
             .arg(&script)
+            .arg("--check")
             .status()
             .unwrap_or_else(|e| panic!("cannot run {}: {e}", script.display()));
         assert!(
             status.success(),
-            "{} failed: the interop tests need cyclonedds in .deps/py-dds",
+            "{} --check failed: the interop tests need cyclonedds in .deps/py-dds (run make setup)",
             script.display()
         );
     });

@@ -127,8 +127,8 @@ pub fn py_onnx() -> PathBuf {
     root().join(".deps/py-onnx")
 }
 
-/// How long the set-up may take (a first install downloads ~45 MB of wheels).
-const SETUP_LIMIT: Duration = Duration::from_secs(900);
+/// How long the set-up's check may take (an import of onnxruntime: about a second).
+const SETUP_LIMIT: Duration = Duration::from_secs(120);
 /// How long one onnxruntime child may take (import, load, a few runs: about a second).
 const ORT_LIMIT: Duration = Duration::from_secs(180);
 
@@ -188,21 +188,23 @@ fn run_with_deadline(mut cmd: Command, what: &str, limit: Duration) -> Result<Fi
     })
 }
 
-/// Installs onnxruntime into .deps/py-onnx once per test binary (`scripts/setup-onnx.sh` is a
-/// no-op when its stamp matches); every caller sees the same failure if it fails.
+/// Checks once per test binary that the set-up (`make test` runs `scripts/setup-onnx.sh`) put
+/// onnxruntime into .deps/py-onnx; a test installs nothing itself. Every caller sees the same
+/// failure if it fails.
 pub fn ensure_py_onnx() {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     let done = DONE.get_or_init(|| {
         let script = root().join("scripts/setup-onnx.sh");
         let what = format!("bash {}", script.display());
         let mut cmd = Command::new("bash");
-        cmd.arg(&script);
+        cmd.arg(&script).arg("--check");
         let out = run_with_deadline(cmd, &what, SETUP_LIMIT)?;
         if out.status.success() {
             Ok(())
         } else {
             Err(format!(
-                "`{what}` failed ({}): the equivalence tests need onnxruntime in {}.\n\
+                "`{what} --check` failed ({}): the equivalence tests need onnxruntime in {} \
+                 (run make setup).\n\
                  stdout:\n{}\nstderr:\n{}",
                 out.status,
                 py_onnx().display(),
