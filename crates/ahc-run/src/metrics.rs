@@ -15,7 +15,13 @@ pub struct Metrics {
     csv_path: PathBuf,
     columns: Option<Vec<String>>,
     events: EventWriter,
+    abort_after: Option<u64>,
 }
+
+/// Test hook for deterministic kill tests: with `AHC_ABORT_AFTER_ROW=N` set, the process aborts
+/// (`std::process::abort`: no unwinding, no clean-up, as under SIGKILL) right after the row of
+/// iteration N is written, before that iteration's checkpoint.
+pub const ABORT_AFTER_ROW_VAR: &str = "AHC_ABORT_AFTER_ROW";
 
 impl Metrics {
     /// Opens `dir/metrics.csv` for a run whose next iteration is `start` (0: a new run), and a
@@ -49,6 +55,9 @@ impl Metrics {
             csv_path,
             columns,
             events: EventWriter::create(&dir.join("tb"))?,
+            abort_after: std::env::var(ABORT_AFTER_ROW_VAR)
+                .ok()
+                .and_then(|v| v.parse().ok()),
         })
     }
 
@@ -93,7 +102,12 @@ impl Metrics {
             .flush()
             .map_err(|e| RunError::io(&self.csv_path, e))?;
         let scalars: Vec<(String, f64)> = values.iter().map(|(k, v)| (k.clone(), *v)).collect();
-        self.events.scalars(iteration as i64, &scalars)
+        self.events.scalars(iteration as i64, &scalars)?;
+        if self.abort_after == Some(iteration) {
+            eprintln!("{ABORT_AFTER_ROW_VAR}={iteration}: aborting after this row");
+            std::process::abort();
+        }
+        Ok(())
     }
 }
 

@@ -1,11 +1,11 @@
-//! `ahc pipeline` end to end on tiny stages: the four stage directories with `STAGE_DONE`; a
-//! SIGKILL at a random moment of the fine-tuning stage, then the same command again: finished
-//! stages are skipped untouched, the killed stage resumes from its newest checkpoint (at most
-//! one checkpoint interval lost) and completes.
+//! `ahc pipeline` end to end on tiny stages: the four stage directories with `STAGE_DONE`; the
+//! process aborted in the fine-tuning stage at a fixed point (`AHC_ABORT_AFTER_ROW`: right
+//! after an iteration's metrics row, before its checkpoint: no unwinding, as under SIGKILL),
+//! then the same command again: finished stages are skipped untouched, the killed stage
+//! resumes from its newest checkpoint (the one iteration past it logged again) and completes.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("ahc-pipeline-{name}-{}", std::process::id()));
@@ -57,57 +57,39 @@ fn rows(run: &Path) -> u64 {
         .map_or(0, |t| t.lines().count().saturating_sub(1) as u64)
 }
 
-/// A pseudo-random delay in [0, 400) ms from the clock: the kill lands anywhere in an iteration.
-fn random_delay() -> Duration {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap()
-        .subsec_nanos();
-    Duration::from_millis(u64::from(nanos.wrapping_mul(2_654_435_761) % 400))
-}
+/// The fine-tuning iteration whose row is the last one written before the abort (the
+/// teacher and student stages run 2 iterations, rows 0 and 1, so only fine-tuning reaches it).
+const ABORT_AFTER: u64 = 4;
 
 #[test]
 fn killed_pipeline_resumes_where_it_stopped() {
     let out = scratch("kill");
     let ft = out.join("ahc");
     let ckpt = |n: u64| ft.join(format!("checkpoints/ckpt_{n:08}/COMPLETE"));
-    let mut child = pipeline(&out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
+    let o = pipeline(&out)
+        .env("AHC_ABORT_AFTER_ROW", ABORT_AFTER.to_string())
+        .output()
         .unwrap();
-    let t0 = Instant::now();
-    while !ckpt(1).exists() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(300),
-            "no fine-tuning checkpoint within 300 s"
-        );
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the pipeline ended before fine-tuning"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let delay = random_delay();
-    std::thread::sleep(delay);
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "the pipeline was not aborted: {err}");
+    assert!(err.contains("aborting after this row"), "{err}");
     for s in ["teacher-walk", "teacher-recover", "student"] {
         assert!(out.join(s).join("STAGE_DONE").is_file(), "{s} finished");
     }
     assert!(!ft.join("STAGE_DONE").exists(), "killed during fine-tuning");
+    // Checkpoint n holds n iterations: the abort after row 4 left checkpoints 1..=4.
     let latest = (1..=FINETUNE_ITERATIONS)
         .rev()
         .find(|n| ckpt(*n).exists())
         .unwrap();
-    assert!(
-        latest < FINETUNE_ITERATIONS,
-        "killed before the end (after {delay:?}: checkpoint {latest})"
+    assert_eq!(
+        latest, ABORT_AFTER,
+        "the newest checkpoint before the aborted iteration's"
     );
-    assert!(
-        rows(&ft) <= latest + 1,
-        "at most one iteration past the newest checkpoint: {} rows, checkpoint {latest}",
-        rows(&ft)
+    assert_eq!(
+        rows(&ft),
+        ABORT_AFTER + 1,
+        "rows 0..=4: one past the checkpoint"
     );
     let teacher_csv = std::fs::read(out.join("teacher-walk/metrics.csv")).unwrap();
     let student_rows = rows(&out.join("student"));
