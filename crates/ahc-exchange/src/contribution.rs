@@ -115,13 +115,17 @@ pub(crate) fn combine(contributions: Vec<Contribution>) -> Outcome {
                 })
                 .collect(),
         )),
-        Op::Broadcast => {
-            let root = contributions.into_iter().next().and_then(|c| match c {
-                Contribution::Broadcast { data, .. } => data,
-                _ => None,
-            });
-            Outcome::Broadcast(Arc::new(root.unwrap_or_default()))
-        }
+        Op::Broadcast => match contributions.into_iter().next() {
+            Some(Contribution::Broadcast {
+                data: Some(data), ..
+            }) => Outcome::Broadcast(Arc::new(data)),
+            // Rank 0 is the source: a round without its data would hand every rank an empty
+            // vector.
+            _ => Outcome::Failed(ExchangeError::Invariant {
+                op,
+                detail: "rank 0, the source, contributed no data".into(),
+            }),
+        },
         Op::AllReduceSum => {
             let mut sum = vec![0.0f64; lengths[0]];
             for c in &contributions {
@@ -197,5 +201,29 @@ mod tests {
                 lengths: vec![2, 5]
             })
         );
+    }
+
+    #[test]
+    fn a_broadcast_without_the_roots_data_fails_every_rank() {
+        let mut out = combine(vec![
+            Contribution::Broadcast { len: 2, data: None },
+            Contribution::Broadcast { len: 2, data: None },
+        ]);
+        for rank in 0..2 {
+            let err = out
+                .take_for(rank)
+                .err()
+                .expect("an error, not an empty vector");
+            assert!(
+                matches!(
+                    err,
+                    ExchangeError::Invariant {
+                        op: Op::Broadcast,
+                        ..
+                    }
+                ),
+                "{err}"
+            );
+        }
     }
 }

@@ -77,6 +77,10 @@ pub enum ExchangeError {
     /// The message is larger than an MPI count (a C int) can describe.
     #[error("{op}: {len} elements exceed MPI's element count limit ({max})")]
     TooLarge { op: Op, len: usize, max: usize },
+    /// The group's own bookkeeping broke an invariant (a bug in the transport, not in the
+    /// caller's use of it).
+    #[error("{op}: the exchange broke an invariant ({detail})")]
+    Invariant { op: Op, detail: String },
     /// A collective completed but delivered other values than were sent (found by
     /// `bench_roundtrip`, which checks what every round carries).
     #[error("{op} on rank {rank}: wrong data arrived ({detail})")]

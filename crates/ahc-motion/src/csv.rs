@@ -114,11 +114,13 @@ pub fn load_csv(path: impl AsRef<Path>, fps: f64) -> Result<MotionClip, MotionEr
 /// Loads every `*.csv` file of `dir` (not recursive), sorted by file name, all at `fps` [Hz].
 pub fn load_dir(dir: impl AsRef<Path>, fps: f64) -> Result<Vec<MotionClip>, MotionError> {
     let dir = dir.as_ref();
-    let mut paths: Vec<PathBuf> = fs::read_dir(dir)
-        .map_err(|e| MotionError::io("list", dir, e))?
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "csv"))
-        .collect();
+    let mut paths: Vec<PathBuf> = Vec::new();
+    for entry in fs::read_dir(dir).map_err(|e| MotionError::io("list", dir, e))? {
+        let p = entry.map_err(|e| MotionError::io("list", dir, e))?.path();
+        if p.is_file() && p.extension().is_some_and(|x| x == "csv") {
+            paths.push(p);
+        }
+    }
     paths.sort();
     paths.iter().map(|p| load_csv(p, fps)).collect()
 }
