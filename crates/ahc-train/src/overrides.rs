@@ -170,16 +170,35 @@ fn walk(
     if optional {
         kind.push_str(" (optional)");
     }
+    // An f32 field (`format: float`) as f32 prints it: 0.99, not 0.9900000095367432.
+    let single = t.get("format").and_then(Value::as_str) == Some("float");
+    let default = match value {
+        None => "unset".into(),
+        Some(Value::Number(n)) if single => n.as_f64().map_or_else(
+            || n.to_string(),
+            |x| {
+                let s = (x as f32).to_string();
+                if s.contains(['.', 'e', 'n', 'i']) {
+                    s
+                } else {
+                    format!("{s}.0")
+                }
+            },
+        ),
+        Some(v) => toml_text(v),
+    };
     out.push(KeyDoc {
         key: key.to_string(),
         kind,
-        default: value.map_or("unset".into(), toml_text),
+        default,
         doc: first_line(doc),
     });
 }
 
 /// A short name of a leaf schema's type.
 fn kind_of(defs: &Map<String, Value>, t: &Value) -> String {
+    // Each alternative of an enum: `"name"` for a unit variant, `{ name = ... }` for one
+    // that carries data.
     let consts = |alts: &Vec<Value>| -> Option<Vec<String>> {
         alts.iter()
             .map(|a| {
@@ -187,6 +206,11 @@ fn kind_of(defs: &Map<String, Value>, t: &Value) -> String {
                 a.get("const")
                     .or_else(|| a.get("enum").and_then(|e| e.get(0)))
                     .map(|c| c.to_string())
+                    .or_else(|| {
+                        let props = a.get("properties")?.as_object()?;
+                        (props.len() == 1)
+                            .then(|| format!("{{ {} = ... }}", props.keys().next().expect("one")))
+                    })
             })
             .collect()
     };
@@ -285,6 +309,13 @@ mod tests {
             get("env.task").kind.starts_with("one of"),
             "{:?}",
             get("env.task")
+        );
+        // f32 values as f32 prints them; enums with data name their variants.
+        assert_eq!(get("ppo.gamma").default, "0.99");
+        let act = &get("net.activation").kind;
+        assert!(
+            act.contains("\"elu\"") && act.contains("{ leaky_relu = ... }"),
+            "{act}"
         );
         // An optional table left unset lists its fields.
         let h = get("env.recover.force_curriculum.harness.tilt_stiffness");
