@@ -186,6 +186,12 @@ impl Harness {
 }
 
 impl ForceCurriculum {
+    /// Every env's force at the start [N]: `initial_share` of the weight of a robot of `mass`
+    /// [kg]; the harness's gains hold in full at this force.
+    pub fn initial_force(&self, mass: f64) -> f64 {
+        self.initial_share * mass * 9.81
+    }
+
     /// Checks the fields against the env's starting action scale `alpha`; the error names
     /// the field and its value.
     pub fn validate(&self, alpha: f64) -> Result<(), EnvError> {

@@ -883,7 +883,7 @@ impl Slot {
         if let Some(h) = fc.harness
             && f > 0.0
         {
-            let initial = fc.initial_share * sh.g1.layout.mass * 9.81;
+            let initial = fc.initial_force(sh.g1.layout.mass);
             let share = if initial > 0.0 { f / initial } else { 0.0 };
             let w = h.wrench(
                 st.base_pos,

@@ -234,7 +234,7 @@ impl VecEnv {
             g1.layout.mass,
         );
         let lift_force = if cfg.task == TaskKind::Recover && cfg.recover.force_curriculum.enabled {
-            cfg.recover.force_curriculum.initial_share * g1.layout.mass * 9.81
+            cfg.recover.force_curriculum.initial_force(g1.layout.mass)
         } else {
             0.0
         };

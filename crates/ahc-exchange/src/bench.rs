@@ -10,17 +10,18 @@ use crate::thread_group::ThreadGroup;
 /// Mean wall time of one gather + broadcast round trip of `floats` (at least 1) `f32` over
 /// `reps` repetitions (at least 1), after one untimed warm-up round and a barrier. Every rank
 /// of the group must call it with the same arguments; each returns its own measurement (rank
-/// 0's is the one to report: it waits for every gradient). Every round is checked: rank 0
-/// must gather each rank's own vector in rank order, and every rank must receive rank 0's
-/// parameters, else [`ExchangeError::WrongData`] (a fast exchange that loses data is no
-/// result).
+/// 0's is the one to report: it waits for every gradient). Every round is checked, else
+/// [`ExchangeError::WrongData`] (a fast exchange that loses data is no result): rank 0 must
+/// gather each rank's own vector in rank order (compared whole in the warm-up round, by length,
+/// first and last value in the timed ones, so the check adds no copy to the timing), and every
+/// rank must receive rank 0's parameters.
 pub fn bench_roundtrip(
     ex: &mut dyn Exchange,
     floats: usize,
     reps: usize,
 ) -> Result<Duration, ExchangeError> {
     let (reps, floats) = (reps.max(1), floats.max(1));
-    let gradient = gradient_of(ex.rank(), floats);
+    let gradient: Vec<f32> = (0..floats).map(|i| gradient_at(ex.rank(), i)).collect();
     let mut params = vec![0.5f32; floats];
     roundtrip(ex, &gradient, &mut params, 0)?;
     ex.barrier()?;
@@ -31,13 +32,12 @@ pub fn bench_roundtrip(
     Ok(start.elapsed().div_f64(reps as f64))
 }
 
-/// Rank `rank`'s gradient: distinct per rank and along the vector.
-fn gradient_of(rank: usize, floats: usize) -> Vec<f32> {
-    (0..floats)
-        .map(|i| (i % 997) as f32 * 1e-3 + rank as f32)
-        .collect()
+/// Element `i` of rank `rank`'s gradient: distinct per rank and along the vector.
+fn gradient_at(rank: usize, i: usize) -> f32 {
+    (i % 997) as f32 * 1e-3 + rank as f32
 }
 
+/// One gather + broadcast; round 0 (the warm-up) compares every gathered value.
 fn roundtrip(
     ex: &mut dyn Exchange,
     gradient: &[f32],
@@ -54,8 +54,16 @@ fn roundtrip(
                 format!("{} vectors from {} ranks", all.len(), ex.size()),
             ));
         }
+        let n = gradient.len();
         for (r, g) in all.iter().enumerate() {
-            if *g != gradient_of(r, gradient.len()) {
+            let fits = |i: usize| g[i] == gradient_at(r, i);
+            let ok = g.len() == n
+                && if round == 0 {
+                    (0..n).all(fits)
+                } else {
+                    fits(0) && fits(n - 1)
+                };
+            if !ok {
                 return Err(wrong(
                     Op::Gather,
                     format!("rank {r}'s vector, round {round}"),

@@ -61,14 +61,14 @@ pub struct KeyDoc {
 /// leaves unset list their fields as `unset`.
 pub fn list_keys<C: JsonSchema + Serialize>(cfg: &C) -> Result<Vec<KeyDoc>, String> {
     let schema = schemars::schema_for!(C).to_value();
+    let no_defs = Map::new();
     let defs = schema
         .get("$defs")
         .and_then(Value::as_object)
-        .cloned()
-        .unwrap_or_default();
+        .unwrap_or(&no_defs);
     let value = serde_json::to_value(cfg).map_err(|e| e.to_string())?;
     let mut out = Vec::new();
-    walk(&defs, &schema, Some(&value), "", "", &mut out);
+    walk(defs, &schema, Some(&value), "", "", &mut out);
     Ok(out)
 }
 

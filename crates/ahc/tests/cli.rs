@@ -56,6 +56,10 @@ fn train_lists_its_keys_with_the_overridden_values_and_trains_nothing() {
     assert!(lr.contains("float") && lr.contains("0.0005"), "{lr}");
     assert!(row("num_envs").contains("integer"), "{}", row("num_envs"));
     assert!(out.lines().count() > 150, "{} keys", out.lines().count());
+    assert!(
+        !out.contains("mean reward per step") && !err.contains("train walk"),
+        "it trained: {out}{err}"
+    );
     let (ok, _, err) = ahc(&["train", "--task", "walk", "--list-keys", "--resume", "x"]);
     assert!(!ok && err.contains("--resume"), "{err}");
 }
