@@ -13,7 +13,7 @@
 use ahc_env::{EnvConfig, VecEnv};
 use ahc_motion::{Posture, stand_up};
 
-fn main() -> Result<(), String> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let phases: Vec<f64> = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "0,0.3,0.5,0.6,0.7,0.8,0.9".into())
@@ -40,13 +40,13 @@ fn main() -> Result<(), String> {
             let mut c = cfg.clone();
             c.recover.prone_share = prone_share;
             c.recover.clip_start_phase = [p, p];
-            let mut env = VecEnv::new(c, 1, 1, 3).map_err(|e| e.to_string())?;
+            let mut env = VecEnv::new(c, 1, 1, 3)?;
             let (mut reached, mut up, mut falls) = (false, false, 0);
             let t0 = p * clip.duration();
             for k in 1..steps {
                 let q = clip.joints_at(t0 + k as f64 * dt);
                 let a: Vec<f32> = (0..q.len()).map(|j| (q[j] - d[j]) as f32).collect();
-                env.step(&a).map_err(|e| e.to_string())?;
+                env.step(&a)?;
                 let (base, head) = (env.base_heights()[0], env.head_heights()[0]);
                 reached |= head >= 1.0;
                 up |= head >= 1.0;

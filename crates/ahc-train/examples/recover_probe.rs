@@ -33,7 +33,7 @@ use ahc_rl::teacher_env::write_actor_rows;
 use ahc_train::teacher_policy::TeacherPolicy;
 use rand::{Rng, SeedableRng};
 
-fn main() -> Result<(), String> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let run = PathBuf::from(
         args.first()
@@ -56,9 +56,7 @@ fn main() -> Result<(), String> {
         "crouch" => (true, 1.0),
         _ if start.starts_with("clip") => (false, 0.0),
         other => {
-            return Err(format!(
-                "START: {other} (fallen, standing, crouch or clip:LO-HI)"
-            ));
+            return Err(format!("START: {other} (fallen, standing, crouch or clip:LO-HI)").into());
         }
     };
     let clip_phase = match start.strip_prefix("clip") {
@@ -133,7 +131,7 @@ fn main() -> Result<(), String> {
         "factor", "stood_end", "reached_1m", "fell_after", "falls", "success", "final_head", "up_s"
     );
     for &f in &factors {
-        let mut env = VecEnv::new(cfg.clone(), envs, 0, 7).map_err(|e| e.to_string())?;
+        let mut env = VecEnv::new(cfg.clone(), envs, 0, 7)?;
         let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
         let mut rows = Vec::new();
         let (mut reached, mut fell) = (vec![false; envs], vec![false; envs]);
@@ -178,7 +176,7 @@ fn main() -> Result<(), String> {
                 };
                 *v += f * s[k % a_dim] * z;
             }
-            env.step(&a).map_err(|e| e.to_string())?;
+            env.step(&a)?;
             let (base, head) = (env.base_heights(), env.head_heights());
             for i in 0..envs {
                 if !reached[i] && head[i] >= 1.0 {

@@ -44,7 +44,7 @@ impl Tally {
     }
 }
 
-fn main() -> Result<(), String> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let run = PathBuf::from(args.first().ok_or("usage: recover_rewards RUN [ENVS]")?);
     let envs: usize = args
@@ -54,7 +54,7 @@ fn main() -> Result<(), String> {
     let policy = TeacherPolicy::load(&run)?;
     let mut cfg = policy.cfg.env.clone();
     if cfg.task != ahc_env::TaskKind::Recover {
-        return Err(format!("{}: not a recovery teacher", run.display()));
+        return Err(format!("{}: not a recovery teacher", run.display()).into());
     }
     cfg.random_initial_episode_length = false;
     cfg.randomization.set_all(false);
@@ -62,13 +62,13 @@ fn main() -> Result<(), String> {
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
     let up_height = cfg.recover.terms.head_height_min as f32;
 
-    let mut env = VecEnv::new(cfg.clone(), envs, 0, 7).map_err(|e| e.to_string())?;
+    let mut env = VecEnv::new(cfg.clone(), envs, 0, 7)?;
     let terms = env.terms();
     let (mut up, mut down) = (Tally::new(terms.len()), Tally::new(terms.len()));
     let mut rows = Vec::new();
     for _ in 0..steps - 1 {
         write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
-        env.step(&policy.mean(&rows)).map_err(|e| e.to_string())?;
+        env.step(&policy.mean(&rows))?;
         let head = env.head_heights();
         for (i, slot) in env.slots().iter().enumerate() {
             if head[i] >= up_height {
@@ -80,14 +80,13 @@ fn main() -> Result<(), String> {
     }
 
     let standing = ResetState::standing([0.0, 0.0, 0.0], 0.76, cfg.sim.default_q());
-    let mut env = VecEnv::new(cfg, envs, 0, 7).map_err(|e| e.to_string())?;
+    let mut env = VecEnv::new(cfg, envs, 0, 7)?;
     let mut still = Tally::new(terms.len());
     for _ in 0..50 {
         for i in 0..envs {
-            env.place(i, &standing).map_err(|e| e.to_string())?;
+            env.place(i, &standing)?;
         }
-        env.step(&vec![0.0; envs * ahc_sim::NUM_JOINTS])
-            .map_err(|e| e.to_string())?;
+        env.step(&vec![0.0; envs * ahc_sim::NUM_JOINTS])?;
         for slot in env.slots() {
             still.add(&slot.term_values);
         }

@@ -16,7 +16,7 @@ use ahc_env::randomization::RandomizationConfig;
 use ahc_rl::teacher_env::write_actor_rows;
 use ahc_train::teacher_policy::TeacherPolicy;
 
-fn main() -> Result<(), String> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let run = PathBuf::from(
         args.first()
@@ -31,7 +31,7 @@ fn main() -> Result<(), String> {
     let policy = TeacherPolicy::load(&run)?;
     let base = policy.cfg.env.clone();
     let steps = (seconds / base.sim.policy_dt()).round() as usize;
-    let survive = |set: &dyn Fn(&mut RandomizationConfig)| -> Result<f64, String> {
+    let survive = |set: &dyn Fn(&mut RandomizationConfig)| -> Result<f64, ahc_env::EnvError> {
         let mut cfg = base.clone();
         cfg.random_initial_episode_length = false;
         cfg.randomization.set_all(false);
@@ -39,12 +39,12 @@ fn main() -> Result<(), String> {
         // The level is the curriculum's: on, starting (and staying, over one episode) there.
         cfg.randomization.curriculum.enabled = true;
         cfg.randomization.curriculum.initial_level = level;
-        let mut env = VecEnv::new(cfg, envs, 0, 7).map_err(|e| e.to_string())?;
+        let mut env = VecEnv::new(cfg, envs, 0, 7)?;
         let mut rows = Vec::new();
         let mut fell = vec![false; envs];
         for _ in 0..steps {
             write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
-            env.step(&policy.mean(&rows)).map_err(|e| e.to_string())?;
+            env.step(&policy.mean(&rows))?;
             for (i, f) in fell.iter_mut().enumerate() {
                 *f |= env.terminated[i];
             }

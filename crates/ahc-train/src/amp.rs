@@ -12,6 +12,7 @@
 //! # Shapes
 //! windows `[B, 5 * 20]`, frame-major (oldest frame first); scores `[B, 1]`.
 
+use crate::error::{Result, TrainError};
 use std::collections::VecDeque;
 
 use ahc_motion::MotionClip;
@@ -106,16 +107,17 @@ pub const MAX_CLAMP: f64 = 0.5;
 /// The reference clips `cfg` names: the CSVs of `cfg.motions` (clamped into the joint ranges,
 /// with a line on stderr saying how much) or else the built-in library. `Amp::new` then keeps
 /// those starting with `cfg.clip_prefix`. Errors name the file, frame and joint.
-pub fn reference_clips(cfg: &AmpConfig) -> Result<Vec<MotionClip>, String> {
+pub fn reference_clips(cfg: &AmpConfig) -> Result<Vec<MotionClip>> {
     let Some(dir) = &cfg.motions else {
         return Ok(ahc_motion::default_library(ahc_motion::LAFAN_FPS));
     };
     let mut clips = ahc_motion::load_dir(dir, ahc_motion::LAFAN_FPS)
-        .map_err(|e| format!("amp.motions = {}: {e}", dir.display()))?;
+        .map_err(|e| TrainError::config("amp.motions", dir.display(), e.to_string()))?;
     if clips.is_empty() {
-        return Err(format!(
-            "amp.motions = {}: no *.csv file in the directory",
-            dir.display()
+        return Err(TrainError::config(
+            "amp.motions",
+            dir.display(),
+            "no *.csv file in the directory",
         ));
     }
     let (mut values, mut frames) = (0, 0);
@@ -123,14 +125,15 @@ pub fn reference_clips(cfg: &AmpConfig) -> Result<Vec<MotionClip>, String> {
         let c = clip.clamp_to_limits();
         if c.worst > MAX_CLAMP {
             let (f, j) = c.worst_at.expect("a worst value when worst > 0");
-            return Err(format!(
-                "amp.motions: {}/{}.csv frame {f} (row {}): {} is {:.2} rad outside its range \
-                 (more than {MAX_CLAMP}): not a 36-column G1 CSV in motor order?",
-                dir.display(),
-                clip.name,
-                f + 1,
-                ahc_sim::JOINTS[j].name,
-                c.worst
+            return Err(TrainError::file(
+                &dir.join(format!("{}.csv", clip.name)),
+                format!(
+                    "frame {f} (row {}): {} is {:.2} rad outside its range (more than \
+                     {MAX_CLAMP}): not a 36-column G1 CSV in motor order?",
+                    f + 1,
+                    ahc_sim::JOINTS[j].name,
+                    c.worst
+                ),
             ));
         }
         values += c.values;
@@ -147,33 +150,32 @@ pub fn reference_clips(cfg: &AmpConfig) -> Result<Vec<MotionClip>, String> {
 
 impl Amp {
     /// The discriminator's weights are drawn from `seed` (burn's global generator is not used).
-    pub fn new(
-        cfg: AmpConfig,
-        net: &NetConfig,
-        clips: Vec<MotionClip>,
-        seed: u64,
-    ) -> Result<Self, String> {
+    pub fn new(cfg: AmpConfig, net: &NetConfig, clips: Vec<MotionClip>, seed: u64) -> Result<Self> {
         let names: Vec<String> = clips.iter().map(|c| c.name.clone()).collect();
         let clips: Vec<MotionClip> = clips
             .into_iter()
             .filter(|c| c.name.starts_with(&cfg.clip_prefix))
             .collect();
         if clips.is_empty() {
-            return Err(format!(
-                "amp.clip_prefix = {:?}: no reference clip has that prefix (the clips: {}; \
-                 \"\" takes all)",
-                cfg.clip_prefix,
-                names.join(", ")
+            return Err(TrainError::config(
+                "amp.clip_prefix",
+                format!("{:?}", cfg.clip_prefix),
+                format!(
+                    "no reference clip has that prefix (the clips: {}; \"\" takes all)",
+                    names.join(", ")
+                ),
             ));
         }
-        let data = MotionDataset::at_policy_rate(clips).map_err(|e| e.to_string())?;
+        let data = MotionDataset::at_policy_rate(clips)?;
         if let Some(c) = data.clips().iter().find(|c| c.num_windows(AMP_WINDOW) == 0) {
-            return Err(format!(
-                "reference clip {}: {} frames at {} Hz, shorter than one AMP window ({AMP_WINDOW} \
-                 frames)",
-                c.name,
-                c.len(),
-                data.fps()
+            return Err(TrainError::config(
+                "amp reference clip",
+                &c.name,
+                format!(
+                    "{} frames at {} Hz, shorter than one AMP window ({AMP_WINDOW} frames)",
+                    c.len(),
+                    data.fps()
+                ),
             ));
         }
         let dev = ahc_nn::autodiff_device();
@@ -200,13 +202,13 @@ impl Amp {
     }
 
     /// The discriminator optimizer's state, for checkpoints.
-    pub fn optimizer_bytes(&self) -> Result<Vec<u8>, String> {
-        ahc_nn::optim_state::to_bytes(&self.optim)
+    pub fn optimizer_bytes(&self) -> Result<Vec<u8>> {
+        Ok(ahc_nn::optim_state::to_bytes(&self.optim)?)
     }
 
     /// Restores the discriminator optimizer's state from a checkpoint file.
-    pub fn load_optimizer(&mut self, path: &std::path::Path) -> Result<(), String> {
-        ahc_nn::optim_state::load(&mut self.optim, path)
+    pub fn load_optimizer(&mut self, path: &std::path::Path) -> Result<()> {
+        Ok(ahc_nn::optim_state::load(&mut self.optim, path)?)
     }
 
     /// Scores windows `[B, 100]` with the current discriminator (no autodiff).
@@ -221,7 +223,7 @@ impl Amp {
     }
 
     /// Trains the discriminator on the windows collected since the last call.
-    pub fn update(&mut self, rng: &mut dyn rand::RngCore) -> Result<AmpStats, String> {
+    pub fn update(&mut self, rng: &mut dyn rand::RngCore) -> Result<AmpStats> {
         let w = AMP_WINDOW * NUM_JOINTS;
         let m = self.collected.len() / w;
         let mut st = AmpStats {
@@ -240,10 +242,7 @@ impl Amp {
         let b = self.cfg.batch.min(m);
         let dev = ahc_nn::autodiff_device();
         for _ in 0..self.cfg.updates {
-            let mut reference = self
-                .data
-                .sample_windows(b, AMP_WINDOW, rng)
-                .map_err(|e| e.to_string())?;
+            let mut reference = self.data.sample_windows(b, AMP_WINDOW, rng)?;
             let mut policy = Vec::with_capacity(b * w);
             for _ in 0..b {
                 let i = rand::Rng::random_range(rng, 0..m);
@@ -294,7 +293,7 @@ pub struct AmpEnv {
 }
 
 impl AmpEnv {
-    pub fn new(inner: TeacherEnv, amp: Amp) -> Result<Self, String> {
+    pub fn new(inner: TeacherEnv, amp: Amp) -> Result<Self> {
         let groups = inner.group_names();
         let group = if amp.cfg.group.is_empty() {
             0
@@ -303,10 +302,10 @@ impl AmpEnv {
                 .iter()
                 .position(|g| *g == amp.cfg.group)
                 .ok_or_else(|| {
-                    format!(
-                        "amp.group = {:?} is not a reward group of this task ({})",
-                        amp.cfg.group,
-                        groups.join(", ")
+                    TrainError::config(
+                        "amp.group",
+                        format!("{:?}", amp.cfg.group),
+                        format!("not a reward group of this task ({})", groups.join(", ")),
                     )
                 })?
         };
@@ -342,14 +341,14 @@ impl AmpEnv {
         &mut self,
         env: ahc_env::vec_env::EnvSnapshot,
         rings: Vec<Vec<[f32; NUM_JOINTS]>>,
-    ) -> Result<(), String> {
+    ) -> Result<()> {
         if rings.len() != self.rings.len() || rings.iter().any(|r| r.len() != AMP_WINDOW) {
-            return Err(format!(
+            return Err(TrainError::Shape(format!(
                 "saved AMP windows: {} envs of up to {} postures, expected {} envs of {AMP_WINDOW}",
                 rings.len(),
                 rings.iter().map(Vec::len).max().unwrap_or(0),
                 self.rings.len()
-            ));
+            )));
         }
         self.inner.restore(env)?;
         self.rings = rings.into_iter().map(VecDeque::from).collect();
@@ -394,7 +393,7 @@ impl VecEnvironment for AmpEnv {
             self.restart_ring(i);
         }
     }
-    fn step(&mut self, actions: &[f32]) -> Result<(), String> {
+    fn step(&mut self, actions: &[f32]) -> std::result::Result<(), String> {
         self.inner.step(actions)?;
         let n = self.num_envs();
         let g = self.groups;
@@ -505,6 +504,10 @@ mod tests {
         let err = Amp::new(cfg, &NetConfig::cpu(), ahc_motion::default_library(30.0), 0)
             .err()
             .unwrap();
-        assert!(err.contains("dance"), "{err}");
+        assert!(
+            matches!(&err, TrainError::Config { field, .. } if field == "amp.clip_prefix"),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("dance"), "{err}");
     }
 }

@@ -15,6 +15,7 @@
 //! each pool's episode statistics. Checkpoints: the student's weights, Adam state and
 //! normalizer; resume continues at the newest one.
 
+use crate::error::{Result, TrainError};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -89,7 +90,7 @@ pub fn distill(
     resume: bool,
     command: Vec<String>,
     max_seconds: Option<f64>,
-) -> Result<DistillSummary, String> {
+) -> Result<DistillSummary> {
     let wall = std::time::Instant::now();
     cfg.validate()?;
     let teachers = [
@@ -99,22 +100,23 @@ pub fn distill(
     let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
     let n = cfg.envs_per_behavior;
     let mut pools = [
-        TeacherEnv::new(
-            VecEnv::new(cfg.walk_env.clone(), n, cfg.threads, cfg.seed)
-                .map_err(|e| e.to_string())?,
-        ),
-        TeacherEnv::new(
-            VecEnv::new(cfg.recover_env.clone(), n, cfg.threads, cfg.seed + 1)
-                .map_err(|e| e.to_string())?,
-        ),
+        TeacherEnv::new(VecEnv::new(cfg.walk_env.clone(), n, cfg.threads, cfg.seed)?),
+        TeacherEnv::new(VecEnv::new(
+            cfg.recover_env.clone(),
+            n,
+            cfg.threads,
+            cfg.seed + 1,
+        )?),
     ];
     for (t, p) in teachers.iter().zip(&pools) {
         if t.input_dim() != p.actor_obs_dim() {
-            return Err(format!(
-                "{}: the teacher reads {} observation values, its env gives {}",
-                t.run.display(),
-                t.input_dim(),
-                p.actor_obs_dim()
+            return Err(TrainError::run(
+                &t.run,
+                format!(
+                    "the teacher reads {} observation values, its env gives {}",
+                    t.input_dim(),
+                    p.actor_obs_dim()
+                ),
             ));
         }
     }
@@ -134,13 +136,12 @@ pub fn distill(
         if let Some([walk, recover]) = read_run_state::<[EnvSnapshot; 2]>(&dir)? {
             let state = dir.join(RUN_STATE_FILE);
             for (pool, s) in pools.iter_mut().zip([walk, recover]) {
-                pool.restore(s)
-                    .map_err(|e| format!("{}: {e}", state.display()))?;
+                pool.restore(s).map_err(TrainError::at(&state))?;
             }
         }
         eprintln!("resuming {} at iteration {start}", run.path.display());
     }
-    let mut metrics = Metrics::open(&run.path, start).map_err(|e| e.to_string())?;
+    let mut metrics = Metrics::open(&run.path, start)?;
     let progress = Progress::new("distill", start, cfg.iterations);
     let mut summary = DistillSummary {
         iterations_done: start,
@@ -248,7 +249,7 @@ pub fn distill(
         row.insert("perf/simulation_seconds".into(), sim_s);
         row.insert("perf/inference_seconds".into(), collect_s - sim_s);
         row.insert("perf/update_seconds".into(), update_s);
-        metrics.log(it, &row).map_err(|e| e.to_string())?;
+        metrics.log(it, &row)?;
         let mean_loss = 0.5 * (st.loss[0] + st.loss[1]);
         if it == start {
             summary.first_loss = mean_loss;
@@ -267,10 +268,8 @@ pub fn distill(
         );
         let out_of_time = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
-            let envs = [pools[0].env.snapshot(), pools[1].env.snapshot()]
-                .map(|s| s.map_err(|e| e.to_string()));
-            let [w, r] = envs;
-            save_student(&student, &run_state_bytes(&[w?, r?])?, &ckpts, it + 1)?;
+            let envs = [pools[0].env.snapshot()?, pools[1].env.snapshot()?];
+            save_student(&student, &run_state_bytes(&envs)?, &ckpts, it + 1)?;
         }
         if out_of_time {
             break;
@@ -377,35 +376,32 @@ pub fn save_student(
     run_state: &[u8],
     ckpts: &Checkpoints,
     iteration: u64,
-) -> Result<(), String> {
-    ckpts
-        .save(
-            iteration,
-            &[
-                (
-                    "student.safetensors",
-                    ahc_nn::checkpoint::to_bytes(student.model())?,
-                ),
-                (
-                    "optimizer.bpk",
-                    ahc_nn::optim_state::to_bytes(&student.optim)?,
-                ),
-                ("student_norm.json", norm_bytes(&student.norm)),
-                ("iteration.txt", iteration.to_string().into_bytes()),
-                (RUN_STATE_FILE, run_state.to_vec()),
-            ],
-        )
-        .map_err(|e| e.to_string())?;
+) -> Result<()> {
+    ckpts.save(
+        iteration,
+        &[
+            (
+                "student.safetensors",
+                ahc_nn::checkpoint::to_bytes(student.model())?,
+            ),
+            (
+                "optimizer.bpk",
+                ahc_nn::optim_state::to_bytes(&student.optim)?,
+            ),
+            ("student_norm.json", norm_bytes(&student.norm)),
+            ("iteration.txt", iteration.to_string().into_bytes()),
+            (RUN_STATE_FILE, run_state.to_vec()),
+        ],
+    )?;
     Ok(())
 }
 
 /// Restores a student checkpoint folder; errors name the file.
-pub fn load_student(student: &mut Student, dir: &Path) -> Result<(), String> {
+pub fn load_student(student: &mut Student, dir: &Path) -> Result<()> {
     let path = dir.join("student.safetensors");
-    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
     let model = student.model.take().expect("model present");
-    student.model =
-        Some(ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| e.to_string())?);
+    student.model = Some(ahc_nn::checkpoint::from_bytes(model, bytes, &path)?);
     let opt_path = dir.join("optimizer.bpk");
     if opt_path.exists() {
         ahc_nn::optim_state::load(&mut student.optim, &opt_path)?;

@@ -1,6 +1,7 @@
 //! Settings of stage 2a, DAgger distillation into the MoE student (`ahc distill`); written to
 //! the run's `config.toml`.
 
+use crate::error::{Result, TrainError};
 use std::path::{Path, PathBuf};
 
 use ahc_env::EnvConfig;
@@ -66,14 +67,14 @@ fn stage2_env(mut env: EnvConfig) -> EnvConfig {
 
 impl DistillConfig {
     /// A preset for the two teacher runs (their envs are read from their `config.toml`).
-    pub fn preset(preset: Preset, walk: &Path, recover: &Path) -> Result<Self, String> {
+    pub fn preset(preset: Preset, walk: &Path, recover: &Path) -> Result<Self> {
         let w: TrainConfig = read_config(walk)?;
         let r: TrainConfig = read_config(recover)?;
         if w.env.task != ahc_env::TaskKind::Walk {
-            return Err(format!("{}: not a walking teacher run", walk.display()));
+            return Err(TrainError::run(walk, "not a walking teacher run"));
         }
         if r.env.task != ahc_env::TaskKind::Recover {
-            return Err(format!("{}: not a recovery teacher run", recover.display()));
+            return Err(TrainError::run(recover, "not a recovery teacher run"));
         }
         let (name, envs, iterations, net, keep) = match preset {
             Preset::Paper => ("paper", 4096, 2000, NetConfig::paper(), 5),
@@ -113,18 +114,22 @@ impl DistillConfig {
         })
     }
 
-    pub fn validate(&self) -> Result<(), String> {
-        self.walk_env.validate().map_err(|e| e.to_string())?;
-        self.recover_env.validate().map_err(|e| e.to_string())?;
+    pub fn validate(&self) -> Result<()> {
+        self.walk_env.validate()?;
+        self.recover_env.validate()?;
         let (w, r) = (&self.walk_env.sim, &self.recover_env.sim);
         if w.action_scale != r.action_scale || w.action_mode != r.action_mode {
-            return Err(format!(
-                "recover_env.sim.action_scale / action_mode = {} / {:?} differ from walk_env's \
-                 {} / {:?}: the student acts in both pools with one action convention",
-                r.action_scale, r.action_mode, w.action_scale, w.action_mode
+            return Err(TrainError::config(
+                "recover_env.sim.action_scale / action_mode",
+                format!("{} / {:?}", r.action_scale, r.action_mode),
+                format!(
+                    "differ from walk_env's {} / {:?}: the student acts in both pools with one \
+                     action convention",
+                    w.action_scale, w.action_mode
+                ),
             ));
         }
-        self.net.validate().map_err(|e| e.to_string())?;
+        self.net.validate()?;
         let positive = [
             ("envs_per_behavior", self.envs_per_behavior),
             ("steps_per_env", self.steps_per_env),
@@ -133,19 +138,33 @@ impl DistillConfig {
             ("iterations", self.iterations as usize),
             ("checkpoint_every", self.checkpoint_every as usize),
         ];
-        if let Some((k, _)) = positive.iter().find(|(_, v)| *v == 0) {
-            return Err(format!("distill config: {k} must be >= 1"));
+        if let Some((k, v)) = positive.iter().find(|(_, v)| *v == 0) {
+            return Err(TrainError::config(k, v, "must be >= 1"));
         }
         if 2 * self.envs_per_behavior * self.steps_per_env < self.minibatches {
-            return Err("distill config: fewer samples than minibatches".into());
+            return Err(TrainError::config(
+                "minibatches",
+                self.minibatches,
+                format!(
+                    "more than the {} samples of an iteration (2 x envs_per_behavior x \
+                     steps_per_env)",
+                    2 * self.envs_per_behavior * self.steps_per_env
+                ),
+            ));
         }
-        if !(self.learning_rate > 0.0) || self.mse_coef < 0.0 || self.kl_coef < 0.0 {
-            return Err(
-                "distill config: learning_rate must be > 0, mse_coef and kl_coef >= 0".into(),
-            );
+        let nonneg = [("mse_coef", self.mse_coef), ("kl_coef", self.kl_coef)];
+        if !(self.learning_rate > 0.0) {
+            return Err(TrainError::config(
+                "learning_rate",
+                self.learning_rate,
+                "must be > 0",
+            ));
+        }
+        if let Some((k, v)) = nonneg.iter().find(|(_, v)| !(*v >= 0.0)) {
+            return Err(TrainError::config(k, v, "must be >= 0"));
         }
         if self.net.moe_experts == 0 {
-            return Err("distill config: net.moe_experts must be >= 1".into());
+            return Err(TrainError::config("net.moe_experts", 0, "must be >= 1"));
         }
         Ok(())
     }

@@ -1,6 +1,7 @@
 //! The trained student (distilled or fine-tuned) as plain data: `ahc_onnx::PolicySpec`
 //! (normalizer + MoE), the form the deployment runtime, the ONNX writer and sim-to-sim use.
 
+use crate::error::{Result, TrainError};
 use std::path::Path;
 
 use ahc_nn::{Activation, Mlp, MoeActor, RunningNorm};
@@ -62,29 +63,30 @@ pub fn student_spec(actor: &MoeActor, norm: &RunningNorm) -> PolicySpec {
 
 /// The student of the newest checkpoint of a distillation or fine-tuning run, with the env
 /// config it was trained on (for the deployment sidecar).
-pub fn load_student_spec(run: &Path) -> Result<(PolicySpec, ahc_env::EnvConfig), String> {
-    let text = std::fs::read_to_string(run.join("config.toml"))
-        .map_err(|e| format!("{}: {e}", run.join("config.toml").display()))?;
+pub fn load_student_spec(run: &Path) -> Result<(PolicySpec, ahc_env::EnvConfig)> {
+    let config = run.join("config.toml");
+    let text = std::fs::read_to_string(&config).map_err(TrainError::at(&config))?;
     let (net, env) = if let Ok(d) = toml::from_str::<crate::distill_config::DistillConfig>(&text) {
         (d.net, d.walk_env)
     } else if let Ok(f) = toml::from_str::<crate::finetune_config::FinetuneConfig>(&text) {
         (f.student_net, f.walk_env)
     } else {
-        return Err(format!(
-            "{}: not a distillation or fine-tuning run (teachers read privileged observations and are not deployable)",
-            run.display()
+        return Err(TrainError::run(
+            run,
+            "not a distillation or fine-tuning run (teachers read privileged observations and \
+             are not deployable)",
         ));
     };
     let (_, dir) = Checkpoints::new(run, 0)
         .latest()
-        .ok_or_else(|| format!("{}: no complete checkpoint", run.display()))?;
-    let probe = ahc_env::VecEnv::new(env.clone(), 1, 1, 0).map_err(|e| e.to_string())?;
+        .ok_or_else(|| TrainError::run(run, "no complete checkpoint"))?;
+    let probe = ahc_env::VecEnv::new(env.clone(), 1, 1, 0)?;
     let dim = probe.history_len() * probe.obs_dim() + probe.obs_dim();
     let dev = ahc_nn::device();
     let actor = MoeActor::new(&net, dim, ahc_sim::NUM_JOINTS, &dev);
     let p = dir.join("student.safetensors");
-    let bytes = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    let actor = ahc_nn::checkpoint::from_bytes(actor, bytes, &p).map_err(|e| e.to_string())?;
+    let bytes = std::fs::read(&p).map_err(TrainError::at(&p))?;
+    let actor = ahc_nn::checkpoint::from_bytes(actor, bytes, &p)?;
     let norm = crate::run_setup::read_norm(&dir, "student_norm.json", dim)?;
     Ok((student_spec(&actor, &norm), env))
 }

@@ -14,6 +14,7 @@
 //! critics and discriminator in `workers/rank_R/checkpoints/ckpt_N`, saved before the actor's,
 //! so a complete actor checkpoint N implies complete worker checkpoints N.
 
+use crate::error::{Result, TrainError};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -54,12 +55,14 @@ pub fn finetune(
     resume: bool,
     command: Vec<String>,
     max_seconds: Option<f64>,
-) -> Result<Option<FinetuneSummary>, String> {
+) -> Result<Option<FinetuneSummary>> {
     cfg.validate()?;
     if ahc_exchange::launched_under_mpi() {
-        let ex = ahc_exchange::MpiExchange::init()
-            .map_err(|e| e.to_string())?
-            .ok_or("mpirun's environment is set but MPI did not start")?;
+        let ex = ahc_exchange::MpiExchange::init()?.ok_or_else(|| {
+            ahc_exchange::ExchangeError::Mpi(
+                "mpirun's environment is set but MPI did not start".into(),
+            )
+        })?;
         return worker(&cfg, out, resume, command, Box::new(ex), max_seconds);
     }
     let mut eps = ThreadGroup::new(2).into_iter();
@@ -72,15 +75,15 @@ pub fn finetune(
             .spawn_scoped(s, move || {
                 worker(cfg1, out, resume, c1, Box::new(e1), max_seconds)
             })
-            .map_err(|e| format!("cannot start the second worker: {e}"))?;
+            .map_err(|e| TrainError::Text(format!("cannot start the second worker: {e}")))?;
         let r0 = worker(&cfg, out, resume, command, Box::new(e0), max_seconds);
         let r1 = h
             .join()
-            .map_err(|_| "the recover worker panicked".to_string())?;
+            .map_err(|_| TrainError::Text("the recover worker panicked".into()))?;
         // Report the root cause: a worker's own error before the other's "peer gone".
         match (r0, r1) {
             (Ok(s), Ok(_)) => Ok(s),
-            (Err(e0), Err(e1)) => Err(if e0.contains("peer") { e1 } else { e0 }),
+            (Err(e0), Err(e1)) => Err(if e0.is_peer_gone() { e1 } else { e0 }),
             (Err(e), _) | (_, Err(e)) => Err(e),
         }
     })
@@ -90,26 +93,26 @@ pub fn finetune(
 fn gather_map(
     ex: &mut dyn Exchange,
     map: &BTreeMap<String, f64>,
-) -> Result<Option<Vec<BTreeMap<String, f64>>>, String> {
+) -> Result<Option<Vec<BTreeMap<String, f64>>>> {
     // JSON has no NaN: non-finite values travel as null.
     let finite: BTreeMap<&String, Option<f64>> = map
         .iter()
         .map(|(k, v)| (k, v.is_finite().then_some(*v)))
         .collect();
-    let bytes = serde_json::to_vec(&finite).map_err(|e| e.to_string())?;
+    let bytes = serde_json::to_vec(&finite).expect("a map of numbers serializes");
     let mut lens = vec![0.0f64; ex.size()];
     lens[ex.rank()] = bytes.len() as f64;
-    ex.all_reduce_sum(&mut lens).map_err(|e| e.to_string())?;
+    ex.all_reduce_sum(&mut lens)?;
     let max = lens.iter().fold(0.0f64, |a, b| a.max(*b)) as usize;
     let mut padded: Vec<f64> = bytes.iter().map(|b| f64::from(*b)).collect();
     padded.resize(max, f64::from(b' '));
-    let all = ex.gather_f64(&padded).map_err(|e| e.to_string())?;
+    let all = ex.gather_f64(&padded)?;
     all.map(|rows| {
         rows.iter()
             .map(|r| {
                 let b: Vec<u8> = r.iter().map(|v| *v as u8).collect();
-                let m: BTreeMap<String, Option<f64>> =
-                    serde_json::from_slice(&b).map_err(|e| e.to_string())?;
+                let m: BTreeMap<String, Option<f64>> = serde_json::from_slice(&b)
+                    .map_err(|e| TrainError::Shape(format!("gathered metrics: {e}")))?;
                 Ok(m.into_iter()
                     .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
                     .collect())
@@ -120,14 +123,14 @@ fn gather_map(
 }
 
 /// One value from rank 0 to every rank.
-fn share(ex: &mut dyn Exchange, v: f64) -> Result<f64, String> {
+fn share(ex: &mut dyn Exchange, v: f64) -> Result<f64> {
     let mut b = [if ex.rank() == 0 { v } else { 0.0 }];
-    ex.all_reduce_sum(&mut b).map_err(|e| e.to_string())?;
+    ex.all_reduce_sum(&mut b)?;
     Ok(b[0])
 }
 
-fn read(path: &Path) -> Result<Vec<u8>, String> {
-    std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
+fn read(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(TrainError::at(&path))
 }
 
 use ahc_nn::optim_state::{load as load_optim, to_bytes as optim_bytes};
@@ -139,7 +142,7 @@ fn worker(
     command: Vec<String>,
     mut ex: Box<dyn Exchange>,
     max_seconds: Option<f64>,
-) -> Result<Option<FinetuneSummary>, String> {
+) -> Result<Option<FinetuneSummary>> {
     let wall = std::time::Instant::now();
     let (rank, size) = (ex.rank(), ex.size());
     let rank_tasks: Vec<usize> = (0..size).map(|r| r % 2).collect();
@@ -158,7 +161,10 @@ fn worker(
     if start < 0.0 {
         return match opened {
             Some(Err(e)) => Err(e),
-            _ => Err("rank 0 could not open the run directory".into()),
+            _ => Err(TrainError::run(
+                out,
+                "rank 0 could not open the run directory",
+            )),
         };
     }
     let start = start as u64;
@@ -169,8 +175,7 @@ fn worker(
         _ => (cfg.recover_env.clone(), cfg.recover_amp.clone()),
     };
     let seed = cfg.seed + 1000 * rank as u64;
-    let vec_env =
-        VecEnv::new(env_cfg, cfg.envs_per_task, cfg.threads, seed).map_err(|e| e.to_string())?;
+    let vec_env = VecEnv::new(env_cfg, cfg.envs_per_task, cfg.threads, seed)?;
     let env_weights = vec_env.group_weights();
     let teacher_env = TeacherEnv::new(vec_env);
     let student_dim = teacher_env.history_dim() + teacher_env.env.obs_dim();
@@ -185,9 +190,10 @@ fn worker(
         env_weights
     };
     if weights.len() != groups {
-        return Err(format!(
-            "recover_group_weights has {} entries for {groups} reward groups",
-            weights.len()
+        return Err(TrainError::config(
+            "recover_group_weights",
+            format!("{weights:?}"),
+            format!("{} entries for {groups} reward groups", weights.len()),
         ));
     }
     let sum = (cfg.critics == CriticMode::Shared).then(|| weights.clone());
@@ -212,20 +218,15 @@ fn worker(
         &dev,
     ));
     let actor_dir = if start > 0 {
-        checkpoint_at(&Checkpoints::new(out, 0), start)?
+        checkpoint_at(out, start)?
     } else {
         Checkpoints::new(&cfg.from, 0)
             .latest()
-            .ok_or_else(|| {
-                format!(
-                    "{}: no complete distillation checkpoint",
-                    cfg.from.display()
-                )
-            })?
+            .ok_or_else(|| TrainError::run(&cfg.from, "no complete distillation checkpoint"))?
             .1
     };
     let p = actor_dir.join("student.safetensors");
-    let actor = ahc_nn::checkpoint::from_bytes(actor, read(&p)?, &p).map_err(|e| e.to_string())?;
+    let actor = ahc_nn::checkpoint::from_bytes(actor, read(&p)?, &p)?;
     let actor_norm = read_norm(&actor_dir, "student_norm.json", student_dim)?;
     let critic_dim = env.critic_obs_dim();
     let mut ac = SharedAc::new(SharedAcParts {
@@ -258,14 +259,13 @@ fn worker(
         if rank == 0 {
             load_optim(&mut ac.actor_optim, &actor_dir.join("optimizer.bpk"))?;
         }
-        let wd = checkpoint_at(&Checkpoints::new(&worker_dir, 0), start)
-            .map_err(|e| format!("{}: {e}", worker_dir.display()))?;
+        let wd = checkpoint_at(&worker_dir, start)?;
         load_worker(&mut ac, &mut env.amp_env.amp, &wd)?;
         if let Some(s) = read_run_state::<WorkerState>(&wd)? {
             env.amp_env
                 .restore(s.env, s.amp_rings)
                 .and_then(|()| ac.set_pending_critic_norm(&s.pending_critic_norm))
-                .map_err(|e| format!("{}: {e}", wd.join(RUN_STATE_FILE).display()))?;
+                .map_err(TrainError::at(&wd.join(RUN_STATE_FILE)))?;
             ac.surgery_rng = s.surgery_rng;
             learning_rate = Some(s.learning_rate);
         }
@@ -279,7 +279,7 @@ fn worker(
         ppo.learning_rate = lr;
     }
     let mut metrics = if rank == 0 {
-        Some(Metrics::open(out, start).map_err(|e| e.to_string())?)
+        Some(Metrics::open(out, start)?)
     } else {
         None
     };
@@ -296,7 +296,11 @@ fn worker(
         ac.stats = ExchangeStats::default();
         let st = ppo.iteration(&mut env, &mut ac, &mut rng)?;
         if let Some(e) = ac.error.take() {
-            return Err(format!("worker {rank} ({}): {e}", TASKS[task]));
+            return Err(TrainError::Worker {
+                rank,
+                task: TASKS[task],
+                source: Box::new(e),
+            });
         }
         let amp_st = env.amp_env.amp.update(&mut rng)?;
         let ep = env.amp_env.inner.env.drain_episodes();
@@ -367,7 +371,7 @@ fn worker(
                 s.exchange_move_seconds(),
             );
             merged.insert("perf/iteration_seconds".into(), t0.elapsed().as_secs_f64());
-            metrics.log(it, &merged).map_err(|e| e.to_string())?;
+            metrics.log(it, &merged)?;
             summary.cos_before = s.cos_before / k;
             summary.cos_after = s.cos_after / k;
             if let Some(p) = &progress {
@@ -393,23 +397,18 @@ fn worker(
         let late = share(ac.exchange.as_mut(), f64::from(u8::from(late)))? > 0.0;
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || late {
             let state = WorkerState {
-                env: env
-                    .amp_env
-                    .inner
-                    .env
-                    .snapshot()
-                    .map_err(|e| e.to_string())?,
+                env: env.amp_env.inner.env.snapshot()?,
                 amp_rings: env.amp_env.rings(),
                 learning_rate: ppo.learning_rate,
                 pending_critic_norm: ac.pending_critic_norm().to_vec(),
                 surgery_rng: ac.surgery_rng.clone(),
             };
             save_worker(&ac, &env.amp_env.amp, &state, &worker_ckpts, it + 1)?;
-            ac.exchange.barrier().map_err(|e| e.to_string())?;
+            ac.exchange.barrier()?;
             if rank == 0 {
                 save_actor(&ac, &actor_ckpts, it + 1)?;
             }
-            ac.exchange.barrier().map_err(|e| e.to_string())?;
+            ac.exchange.barrier()?;
         }
         if late {
             break;
@@ -418,31 +417,35 @@ fn worker(
     Ok((rank == 0).then_some(summary))
 }
 
-/// The complete checkpoint of `iteration`; an error names the folder when it is missing.
-fn checkpoint_at(ckpts: &Checkpoints, iteration: u64) -> Result<PathBuf, String> {
-    ckpts
+/// The complete checkpoint of `iteration` in run directory `run`; an error names the run
+/// when it is missing.
+fn checkpoint_at(run: &Path, iteration: u64) -> Result<PathBuf> {
+    Checkpoints::new(run, 0)
         .list()
         .into_iter()
         .find(|(it, _)| *it == iteration)
         .map(|(_, d)| d)
-        .ok_or_else(|| format!("no complete checkpoint of iteration {iteration}"))
+        .ok_or_else(|| {
+            TrainError::run(
+                run,
+                format!("no complete checkpoint of iteration {iteration}"),
+            )
+        })
 }
 
-fn save_actor(ac: &SharedAc, ckpts: &Checkpoints, iteration: u64) -> Result<(), String> {
-    ckpts
-        .save(
-            iteration,
-            &[
-                (
-                    "student.safetensors",
-                    ahc_nn::checkpoint::to_bytes(ac.actor())?,
-                ),
-                ("optimizer.bpk", optim_bytes(&ac.actor_optim)?),
-                ("student_norm.json", norm_bytes(&ac.actor_norm)),
-                ("iteration.txt", iteration.to_string().into_bytes()),
-            ],
-        )
-        .map_err(|e| e.to_string())?;
+fn save_actor(ac: &SharedAc, ckpts: &Checkpoints, iteration: u64) -> Result<()> {
+    ckpts.save(
+        iteration,
+        &[
+            (
+                "student.safetensors",
+                ahc_nn::checkpoint::to_bytes(ac.actor())?,
+            ),
+            ("optimizer.bpk", optim_bytes(&ac.actor_optim)?),
+            ("student_norm.json", norm_bytes(&ac.actor_norm)),
+            ("iteration.txt", iteration.to_string().into_bytes()),
+        ],
+    )?;
     Ok(())
 }
 
@@ -464,42 +467,38 @@ fn save_worker(
     state: &WorkerState,
     ckpts: &Checkpoints,
     iteration: u64,
-) -> Result<(), String> {
-    ckpts
-        .save(
-            iteration,
-            &[
-                (
-                    "critics.safetensors",
-                    ahc_nn::checkpoint::to_bytes(ac.critics())?,
-                ),
-                ("critic_optimizer.bpk", optim_bytes(&ac.critic_optim)?),
-                ("critic_norm.json", norm_bytes(&ac.critic_norm)),
-                (
-                    "discriminator.safetensors",
-                    ahc_nn::checkpoint::to_bytes(amp.disc.as_ref().expect("discriminator"))?,
-                ),
-                ("discriminator_optimizer.bpk", amp.optimizer_bytes()?),
-                ("amp_norm.json", norm_bytes(&amp.norm)),
-                (RUN_STATE_FILE, run_state_bytes(state)?),
-            ],
-        )
-        .map_err(|e| e.to_string())?;
+) -> Result<()> {
+    ckpts.save(
+        iteration,
+        &[
+            (
+                "critics.safetensors",
+                ahc_nn::checkpoint::to_bytes(ac.critics())?,
+            ),
+            ("critic_optimizer.bpk", optim_bytes(&ac.critic_optim)?),
+            ("critic_norm.json", norm_bytes(&ac.critic_norm)),
+            (
+                "discriminator.safetensors",
+                ahc_nn::checkpoint::to_bytes(amp.disc.as_ref().expect("discriminator"))?,
+            ),
+            ("discriminator_optimizer.bpk", amp.optimizer_bytes()?),
+            ("amp_norm.json", norm_bytes(&amp.norm)),
+            (RUN_STATE_FILE, run_state_bytes(state)?),
+        ],
+    )?;
     Ok(())
 }
 
-fn load_worker(ac: &mut SharedAc, amp: &mut Amp, dir: &Path) -> Result<(), String> {
+fn load_worker(ac: &mut SharedAc, amp: &mut Amp, dir: &Path) -> Result<()> {
     let p = dir.join("critics.safetensors");
     let critics: Critics = ac.critics.take().expect("critics present");
-    ac.critics =
-        Some(ahc_nn::checkpoint::from_bytes(critics, read(&p)?, &p).map_err(|e| e.to_string())?);
+    ac.critics = Some(ahc_nn::checkpoint::from_bytes(critics, read(&p)?, &p)?);
     load_optim(&mut ac.critic_optim, &dir.join("critic_optimizer.bpk"))?;
     ac.critic_norm = read_norm(dir, "critic_norm.json", ac.critic_norm.dim)?;
     ac.sync_pending_norms();
     let p = dir.join("discriminator.safetensors");
     let disc = amp.disc.take().expect("discriminator present");
-    amp.disc =
-        Some(ahc_nn::checkpoint::from_bytes(disc, read(&p)?, &p).map_err(|e| e.to_string())?);
+    amp.disc = Some(ahc_nn::checkpoint::from_bytes(disc, read(&p)?, &p)?);
     amp.load_optimizer(&dir.join("discriminator_optimizer.bpk"))?;
     amp.norm = read_norm(dir, "amp_norm.json", amp.norm.dim)?;
     amp.refresh_scorer();

@@ -1,6 +1,7 @@
 //! Settings of stage 2b, multi-task fine-tuning (`ahc finetune`); written to the run's
 //! `config.toml`.
 
+use crate::error::{Result, TrainError};
 use std::path::{Path, PathBuf};
 
 use ahc_env::{EnvConfig, SceneKind};
@@ -51,14 +52,16 @@ pub enum Ablation {
 }
 
 impl Ablation {
-    pub fn parse(s: &str) -> Result<Self, String> {
+    pub fn parse(s: &str) -> Result<Self> {
         match s {
             "sc-nopc" => Ok(Self::ScNopc),
             "sc-pc" => Ok(Self::ScPc),
             "bc-nopc" => Ok(Self::BcNopc),
             "bc-pc" => Ok(Self::BcPc),
-            _ => Err(format!(
-                "--ablation {s}: expected sc-nopc, sc-pc, bc-nopc or bc-pc"
+            _ => Err(TrainError::config(
+                "--ablation",
+                s,
+                "expected sc-nopc, sc-pc, bc-nopc or bc-pc",
             )),
         }
     }
@@ -111,7 +114,7 @@ pub struct FinetuneConfig {
 impl FinetuneConfig {
     /// A preset for the distillation run `from`: its envs moved onto the terrain grid with the
     /// curriculum, the teachers' AMP settings.
-    pub fn preset(preset: Preset, from: &Path) -> Result<Self, String> {
+    pub fn preset(preset: Preset, from: &Path) -> Result<Self> {
         let d: DistillConfig = read_config(from)?;
         let w: TrainConfig = read_config(&d.walk_teacher)?;
         let r: TrainConfig = read_config(&d.recover_teacher)?;
@@ -155,39 +158,49 @@ impl FinetuneConfig {
         })
     }
 
-    pub fn validate(&self) -> Result<(), String> {
-        self.walk_env.validate().map_err(|e| e.to_string())?;
-        self.recover_env.validate().map_err(|e| e.to_string())?;
+    pub fn validate(&self) -> Result<()> {
+        self.walk_env.validate()?;
+        self.recover_env.validate()?;
         self.ppo.validate()?;
-        self.net.validate().map_err(|e| e.to_string())?;
+        self.net.validate()?;
         if self.ppo.adaptive_lr {
-            return Err(
-                "ppo.adaptive_lr must be false for fine-tuning (one actor rate for every worker)"
-                    .into(),
-            );
-        }
-        if self.ppo.max_kl > 0.0 {
-            return Err(format!(
-                "ppo.max_kl = {} must be 0 for fine-tuning: a worker that stopped its \
-                 iteration on its own KL would leave the others waiting in the gradient \
-                 exchange",
-                self.ppo.max_kl
+            return Err(TrainError::config(
+                "ppo.adaptive_lr",
+                true,
+                "must be false for fine-tuning (one actor rate for every worker)",
             ));
         }
-        if self.envs_per_task == 0 || self.iterations == 0 || self.checkpoint_every == 0 {
-            return Err("envs_per_task, iterations and checkpoint_every must be >= 1".into());
+        if self.ppo.max_kl > 0.0 {
+            return Err(TrainError::config(
+                "ppo.max_kl",
+                self.ppo.max_kl,
+                "must be 0 for fine-tuning: a worker that stopped its iteration on its own KL \
+                 would leave the others waiting in the gradient exchange",
+            ));
+        }
+        let positive = [
+            ("envs_per_task", self.envs_per_task as u64),
+            ("iterations", self.iterations),
+            ("checkpoint_every", self.checkpoint_every),
+        ];
+        if let Some((k, v)) = positive.iter().find(|(_, v)| *v == 0) {
+            return Err(TrainError::config(k, v, "must be >= 1"));
         }
         if !(self.envs_per_task * self.ppo.steps_per_env).is_multiple_of(self.ppo.minibatches) {
-            return Err(format!(
-                "envs_per_task * ppo.steps_per_env = {} is not divisible by ppo.minibatches = {}",
-                self.envs_per_task * self.ppo.steps_per_env,
-                self.ppo.minibatches
+            return Err(TrainError::config(
+                "ppo.minibatches",
+                self.ppo.minibatches,
+                format!(
+                    "does not divide envs_per_task * ppo.steps_per_env = {}",
+                    self.envs_per_task * self.ppo.steps_per_env
+                ),
             ));
         }
         if !(self.actor_learning_rate > 0.0) {
-            return Err(format!(
-                "actor_learning_rate = {} must be > 0",
-                self.actor_learning_rate
+            return Err(TrainError::config(
+                "actor_learning_rate",
+                self.actor_learning_rate,
+                "must be > 0",
             ));
         }
         Ok(())
@@ -216,7 +229,7 @@ mod tests {
         assert_eq!((cfg.ppo.max_kl, cfg.ppo.adaptive_lr), (0.0, false));
         cfg.validate().unwrap();
         cfg.ppo.max_kl = 0.5;
-        let err = cfg.validate().unwrap_err();
+        let err = cfg.validate().unwrap_err().to_string();
         assert!(err.contains("ppo.max_kl = 0.5"), "{err}");
     }
 }

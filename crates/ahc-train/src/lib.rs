@@ -10,6 +10,7 @@
 //!   teachers into the MoE student.
 //! - [`finetune`], [`finetune_config`], [`shared_ac`], [`task_env`]: `ahc finetune`, the
 //!   task workers with their critics and discriminators, the shared actor with PCGrad.
+//! - [`error`]: [`TrainError`], what every stage returns.
 //! - [`export`]: the trained student as plain data (`ahc_onnx::PolicySpec`) for deployment.
 //! - [`ppo_loss`]: action sampling and the PPO minibatch loss, shared by every actor-critic.
 //! - [`run_setup`]: creating or reopening a run directory (shared by every stage).
@@ -21,6 +22,7 @@ pub mod amp;
 pub mod distill;
 pub mod distill_config;
 pub mod distill_loss;
+pub mod error;
 pub mod export;
 pub mod finetune;
 pub mod finetune_config;
@@ -36,6 +38,8 @@ pub mod teacher_run;
 pub mod tensors;
 pub mod update_floor;
 pub mod warm_start;
+
+pub use error::TrainError;
 
 /// The seed of one network's initial weights (`"teacher"`, `"student"`, `"discriminator"`),
 /// derived from the run's seed through its own named stream: the same run seed gives the same

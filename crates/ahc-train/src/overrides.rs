@@ -3,21 +3,23 @@
 //! the config structs themselves (their serde layout and doc comments, through `schemars`), so
 //! the list cannot drift from what `--set` and `config.toml` read.
 
+use crate::error::{Result, TrainError};
 use schemars::JsonSchema;
 use serde::Serialize;
 use serde_json::{Map, Value};
 
 /// Applies `key=value` overrides (dotted keys, TOML values: `ppo.learning_rate=3e-4`,
 /// `env.walk.scales.collision=0`, `num_envs=128`) to a config; errors name the key.
-pub fn apply_overrides<C>(cfg: &C, sets: &[String]) -> Result<C, String>
+pub fn apply_overrides<C>(cfg: &C, sets: &[String]) -> Result<C>
 where
     C: Serialize + serde::de::DeserializeOwned,
 {
-    let mut value = toml::Value::try_from(cfg).map_err(|e| e.to_string())?;
+    let mut value = toml::Value::try_from(cfg)
+        .map_err(|e| TrainError::Shape(format!("the config as TOML: {e}")))?;
     for s in sets {
         let (key, raw) = s
             .split_once('=')
-            .ok_or_else(|| format!("--set {s}: expected key=value"))?;
+            .ok_or_else(|| override_error(s, "expected key=value"))?;
         // A TOML value (number, bool, array, quoted string), else the raw text as a string.
         let parsed = toml::from_str::<toml::Table>(&format!("v = {raw}"))
             .ok()
@@ -28,7 +30,7 @@ where
         for (i, p) in parts.iter().enumerate() {
             let table = node
                 .as_table_mut()
-                .ok_or_else(|| format!("--set {key}: '{p}' is not inside a table"))?;
+                .ok_or_else(|| override_error(s, format!("'{p}' is not inside a table")))?;
             if i + 1 == parts.len() {
                 table.insert(p.to_string(), parsed.clone());
                 break;
@@ -40,7 +42,14 @@ where
     }
     value
         .try_into()
-        .map_err(|e: toml::de::Error| format!("--set: {e}"))
+        .map_err(|e: toml::de::Error| override_error(&sets.join(" "), e))
+}
+
+fn override_error(set: &str, reason: impl std::fmt::Display) -> TrainError {
+    TrainError::Override {
+        set: set.to_string(),
+        reason: reason.to_string(),
+    }
 }
 
 /// One settable key of a config.
@@ -59,14 +68,15 @@ pub struct KeyDoc {
 /// Every leaf key of `cfg`'s type with its value in `cfg`: tables are walked into, maps
 /// (reward scales, group weights) list the entries `cfg` holds, optional tables that `cfg`
 /// leaves unset list their fields as `unset`.
-pub fn list_keys<C: JsonSchema + Serialize>(cfg: &C) -> Result<Vec<KeyDoc>, String> {
+pub fn list_keys<C: JsonSchema + Serialize>(cfg: &C) -> Result<Vec<KeyDoc>> {
     let schema = schemars::schema_for!(C).to_value();
     let no_defs = Map::new();
     let defs = schema
         .get("$defs")
         .and_then(Value::as_object)
         .unwrap_or(&no_defs);
-    let value = serde_json::to_value(cfg).map_err(|e| e.to_string())?;
+    let value = serde_json::to_value(cfg)
+        .map_err(|e| TrainError::Shape(format!("the config as JSON: {e}")))?;
     let mut out = Vec::new();
     walk(defs, &schema, Some(&value), "", "", &mut out);
     Ok(out)
@@ -343,6 +353,7 @@ mod tests {
     fn an_override_of_an_unknown_key_is_an_error_naming_it() {
         let cfg = TrainConfig::preset(TaskKind::Walk, Preset::Cpu);
         let err = apply_overrides(&cfg, &["ppo.learning_rat=1e-3".into()]).unwrap_err();
-        assert!(err.contains("learning_rat"), "{err}");
+        assert!(matches!(err, TrainError::Override { .. }), "{err:?}");
+        assert!(err.to_string().contains("learning_rat"), "{err}");
     }
 }

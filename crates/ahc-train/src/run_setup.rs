@@ -2,6 +2,7 @@
 //! config, seed, git commit and dirty flag, versions) or, on resume, open it, check that the
 //! config is the run's own and find the newest complete checkpoint.
 
+use crate::error::{Result, TrainError};
 use std::path::Path;
 
 use ahc_run::checkpoints::Checkpoints;
@@ -34,44 +35,43 @@ pub fn open_run<C>(
     out: &Path,
     resume: bool,
     command: Vec<String>,
-) -> Result<(RunDir, u64), String>
+) -> Result<(RunDir, u64)>
 where
     C: Serialize + DeserializeOwned + PartialEq,
 {
     if resume {
-        let (run, text, _) = RunDir::open(out).map_err(|e| e.to_string())?;
+        let (run, text, _) = RunDir::open(out)?;
         let saved: C =
             toml::from_str(&text).map_err(|e| format!("{}/config.toml: {e}", out.display()))?;
         if &saved != cfg {
-            return Err(format!(
-                "{}: resume uses the run's own config.toml; drop --config/--set when resuming",
-                out.display()
+            return Err(TrainError::run(
+                out,
+                "resume uses the run's own config.toml; drop --config/--set when resuming",
             ));
         }
         let start = Checkpoints::new(out, 0).latest().map_or(0, |(it, _)| it);
         Ok((run, start))
     } else {
-        let text = toml::to_string(cfg).map_err(|e| e.to_string())?;
-        let run =
-            RunDir::create(out, &text, &run_meta(seed, command)).map_err(|e| e.to_string())?;
+        let text = toml::to_string(cfg)
+            .map_err(|e| TrainError::Shape(format!("the config as TOML: {e}")))?;
+        let run = RunDir::create(out, &text, &run_meta(seed, command))?;
         Ok((run, 0))
     }
 }
 
 /// Reads a run's `config.toml` as `C`; errors name the file.
-pub fn read_config<C: DeserializeOwned>(run: &Path) -> Result<C, String> {
+pub fn read_config<C: DeserializeOwned>(run: &Path) -> Result<C> {
     let p = run.join("config.toml");
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+    let text = std::fs::read_to_string(&p).map_err(TrainError::at(&p))?;
+    toml::from_str(&text).map_err(TrainError::at(&p))
 }
 
 /// Reads a JSON running-normalizer state of width `dim` from `dir/name`.
-pub fn read_norm(dir: &Path, name: &str, dim: usize) -> Result<ahc_nn::RunningNorm, String> {
+pub fn read_norm(dir: &Path, name: &str, dim: usize) -> Result<ahc_nn::RunningNorm> {
     let p = dir.join(name);
-    let text = std::fs::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-    let state: Vec<f64> =
-        serde_json::from_slice(&text).map_err(|e| format!("{}: {e}", p.display()))?;
-    ahc_nn::RunningNorm::from_vec(dim, &state).map_err(|e| format!("{}: {e}", p.display()))
+    let text = std::fs::read(&p).map_err(TrainError::at(&p))?;
+    let state: Vec<f64> = serde_json::from_slice(&text).map_err(TrainError::at(&p))?;
+    ahc_nn::RunningNorm::from_vec(dim, &state).map_err(TrainError::at(&p))
 }
 
 /// A checkpoint's file with what a resumed run needs to continue bit for bit besides weights,
@@ -80,20 +80,21 @@ pub fn read_norm(dir: &Path, name: &str, dim: usize) -> Result<ahc_nn::RunningNo
 pub const RUN_STATE_FILE: &str = "run_state.cbor";
 
 /// `state` as the bytes of [`RUN_STATE_FILE`].
-pub fn run_state_bytes<T: Serialize>(state: &T) -> Result<Vec<u8>, String> {
+pub fn run_state_bytes<T: Serialize>(state: &T) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
-    ciborium::into_writer(state, &mut bytes).map_err(|e| format!("run state: {e}"))?;
+    ciborium::into_writer(state, &mut bytes)
+        .map_err(|e| TrainError::Shape(format!("run state as CBOR: {e}")))?;
     Ok(bytes)
 }
 
 /// The [`RUN_STATE_FILE`] of checkpoint `dir`, or `None` (with a line on stderr saying what
 /// that means) when the checkpoint has none.
-pub fn read_run_state<T: DeserializeOwned>(dir: &Path) -> Result<Option<T>, String> {
+pub fn read_run_state<T: DeserializeOwned>(dir: &Path) -> Result<Option<T>> {
     let path = dir.join(RUN_STATE_FILE);
     match std::fs::read(&path) {
         Ok(bytes) => ciborium::from_reader(bytes.as_slice())
             .map(Some)
-            .map_err(|e| format!("{}: {e}", path.display())),
+            .map_err(TrainError::at(&path)),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             eprintln!(
                 "{}: absent (a shipped or older checkpoint): the envs start new episodes, so \
@@ -102,7 +103,7 @@ pub fn read_run_state<T: DeserializeOwned>(dir: &Path) -> Result<Option<T>, Stri
             );
             Ok(None)
         }
-        Err(e) => Err(format!("{}: {e}", path.display())),
+        Err(e) => Err(TrainError::file(&path, e)),
     }
 }
 

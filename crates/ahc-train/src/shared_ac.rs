@@ -15,6 +15,7 @@
 //! - critic obs `[N, 69 + 51]` (privileged: critics are not deployed), normalized by a running
 //!   normalizer of this worker.
 
+use crate::error::{Result, TrainError};
 use ahc_exchange::Exchange;
 use ahc_nn::flat::{flat_grads, flat_params, set_flat_grads, set_flat_params};
 use ahc_nn::{Critics, MoeActor, NetConfig, RunningNorm};
@@ -104,7 +105,7 @@ pub struct SharedAc {
     rollout_log_std: Vec<f32>,
     inference: Option<(MoeActor, Critics)>,
     /// An exchange failure, reported by the driver after the iteration.
-    pub error: Option<String>,
+    pub error: Option<TrainError>,
 }
 
 /// Everything [`SharedAc::new`] needs.
@@ -181,9 +182,8 @@ impl SharedAc {
     }
 
     /// Puts back saved [`Self::pending_critic_norm`] statistics of the same width.
-    pub fn set_pending_critic_norm(&mut self, v: &[f64]) -> Result<(), String> {
-        self.pending_critic_norm =
-            RunningNorm::from_vec(self.critic_norm.dim, v).map_err(|e| e.to_string())?;
+    pub fn set_pending_critic_norm(&mut self, v: &[f64]) -> Result<()> {
+        self.pending_critic_norm = RunningNorm::from_vec(self.critic_norm.dim, v)?;
         Ok(())
     }
 
@@ -259,13 +259,13 @@ fn exchanged_step<M: Module>(
     module: M,
     mut grads: GradientsParams,
     combine: impl FnOnce(Vec<Vec<f32>>) -> Vec<f32>,
-) -> Result<(M, StepSeconds), String> {
+) -> Result<(M, StepSeconds)> {
     let t0 = std::time::Instant::now();
     let flat = flat_grads(&module, &grads);
-    ex.barrier().map_err(|e| e.to_string())?;
+    ex.barrier()?;
     let wait = t0.elapsed().as_secs_f64();
     let mut step = 0.0;
-    let (module, mut params) = match ex.gather(&flat).map_err(|e| e.to_string())? {
+    let (module, mut params) = match ex.gather(&flat)? {
         Some(all) => {
             let t = std::time::Instant::now();
             set_flat_grads(&module, &mut grads, &combine(all))?;
@@ -276,7 +276,7 @@ fn exchanged_step<M: Module>(
         }
         None => (module, vec![0.0f32; flat.len()]),
     };
-    ex.broadcast(&mut params).map_err(|e| e.to_string())?;
+    ex.broadcast(&mut params)?;
     let module = if ex.rank() == 0 {
         module
     } else {
@@ -381,23 +381,18 @@ impl ActorCritic for SharedAc {
             self.stats.add(s);
             m
         });
-        match (critics, actor) {
-            (Ok(cr), Ok(ac)) => {
-                self.critics = Some(cr);
-                self.actor = Some(ac);
-            }
-            (cr, ac) => {
-                // The workers are out of step: keep what can be kept; the driver stops the run
-                // with this error after the iteration.
-                let e = match (&cr, &ac) {
-                    (Err(e), _) | (_, Err(e)) => e.clone(),
-                    _ => unreachable!("one of them failed"),
-                };
-                self.error.get_or_insert(e);
-                self.critics = Some(cr.unwrap_or(critics_before));
-                self.actor = Some(ac.unwrap_or(actor_before));
-            }
-        }
+        // On a failure the workers are out of step: keep what can be kept; the driver stops
+        // the run with the first error after the iteration.
+        let critics = critics.unwrap_or_else(|e| {
+            self.error.get_or_insert(e);
+            critics_before
+        });
+        let actor = actor.unwrap_or_else(|e| {
+            self.error.get_or_insert(e);
+            actor_before
+        });
+        self.critics = Some(critics);
+        self.actor = Some(actor);
         self.stats.updates += 1;
         stats
     }

@@ -2,6 +2,7 @@
 //! (one critic each) or summed with weights into one column (the shared-critic ablation, where
 //! one critic serves both tasks and so both must give it one reward).
 
+use crate::error::{Result, TrainError};
 use ahc_rl::env::VecEnvironment;
 
 use crate::amp::AmpEnv;
@@ -14,16 +15,16 @@ pub struct TaskEnv {
 }
 
 impl TaskEnv {
-    pub fn new(amp_env: AmpEnv, sum: Option<Vec<f32>>) -> Result<Self, String> {
+    pub fn new(amp_env: AmpEnv, sum: Option<Vec<f32>>) -> Result<Self> {
         let g = amp_env.group_names().len();
         if let Some(w) = &sum
             && w.len() != g
         {
-            return Err(format!(
+            return Err(TrainError::Shape(format!(
                 "{} weights for {g} reward groups ({})",
                 w.len(),
                 amp_env.group_names().join(", ")
-            ));
+            )));
         }
         let mut e = Self {
             amp_env,
@@ -70,7 +71,7 @@ impl VecEnvironment for TaskEnv {
         self.amp_env.reset();
         self.refresh();
     }
-    fn step(&mut self, actions: &[f32]) -> Result<(), String> {
+    fn step(&mut self, actions: &[f32]) -> std::result::Result<(), String> {
         self.amp_env.step(actions)?;
         self.refresh();
         Ok(())

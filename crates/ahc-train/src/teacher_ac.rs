@@ -13,6 +13,7 @@
 //! Actions are sampled in Rust from the run's seeded generator (not burn's), so a run is
 //! reproducible.
 
+use crate::error::{Result, TrainError};
 use ahc_nn::{Critics, NetConfig, RunningNorm, TeacherActor};
 use ahc_rl::ppo::{ActOut, ActorCritic, Minibatch, PpoConfig, UpdateStats};
 use burn::grad_clipping::GradientClippingConfig;
@@ -121,16 +122,12 @@ impl TeacherAc {
     }
 
     /// Puts back saved [`Self::pending_norms`]; errors on a width that does not fit.
-    pub fn set_pending_norms(
-        &mut self,
-        actor: RunningNorm,
-        critic: RunningNorm,
-    ) -> Result<(), String> {
+    pub fn set_pending_norms(&mut self, actor: RunningNorm, critic: RunningNorm) -> Result<()> {
         if actor.dim != self.actor_norm.dim || critic.dim != self.critic_norm.dim {
-            return Err(format!(
+            return Err(TrainError::Shape(format!(
                 "pending normalizers of widths {} and {}, expected {} and {}",
                 actor.dim, critic.dim, self.actor_norm.dim, self.critic_norm.dim
-            ));
+            )));
         }
         self.pending_actor_norm = actor;
         self.pending_critic_norm = critic;

@@ -4,6 +4,7 @@
 //! Input: the teacher's actor observation `[N, H*69 + 69 + 51]` (history ++ proprioception ++
 //! privileged, raw); output: mean actions `[N, 20]`; `log_std`: `[20]`.
 
+use crate::error::{Result, TrainError};
 use std::path::{Path, PathBuf};
 
 use ahc_env::VecEnv;
@@ -30,28 +31,31 @@ pub struct TeacherPolicy {
 
 impl TeacherPolicy {
     /// Loads the newest complete checkpoint of the teacher run `run`; errors name the file.
-    pub fn load(run: &Path) -> Result<Self, String> {
+    pub fn load(run: &Path) -> Result<Self> {
         let mut cfg: TrainConfig = read_config(run)?;
         let (iteration, dir) = Checkpoints::new(run, 0).latest().ok_or_else(|| {
-            format!(
-                "{}: no complete checkpoint (train the teacher first: ahc train --task ... --out {})",
-                run.display(),
-                run.display()
+            TrainError::run(
+                run,
+                format!(
+                    "no complete checkpoint (train the teacher first: ahc train --task ... \
+                     --out {})",
+                    run.display()
+                ),
             )
         })?;
         // HoST's action bound moves the action scale while the teacher trains: the checkpoint
         // records the one its actor was trained to (mean over the envs).
         if cfg.env.recover.force_curriculum.action_scale_step > 0.0 {
             let path = dir.join("curriculum.json");
-            let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
             let state: ahc_env::vec_env::CurriculumState =
-                serde_json::from_slice(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+                serde_json::from_slice(&bytes).map_err(TrainError::at(&path))?;
             if let Some(alpha) = state.action_scale {
                 cfg.env.sim.action_scale = alpha;
             }
         }
         // The widths come from the env the teacher was trained on (one env is enough).
-        let probe = VecEnv::new(cfg.env.clone(), 1, 1, 0).map_err(|e| e.to_string())?;
+        let probe = VecEnv::new(cfg.env.clone(), 1, 1, 0)?;
         let (h, d, p) = (
             probe.history_len() * probe.obs_dim(),
             probe.obs_dim(),
@@ -68,10 +72,9 @@ impl TeacherPolicy {
             cfg.seed,
         );
         let path = dir.join("model.safetensors");
-        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
         let model = ac.model.take().expect("fresh teacher has its model");
-        let model =
-            ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| e.to_string())?;
+        let model = ahc_nn::checkpoint::from_bytes(model, bytes, &path)?;
         let model = model.valid();
         let norm = read_norm(&dir, "actor_norm.json", h + d + p)?;
         let log_std = vals(model.actor.log_std());
@@ -117,20 +120,22 @@ impl TeacherPolicy {
     /// turns a teacher action into that env's units (both `q_default + alpha a`, so the same
     /// joint target). Errors when either side acts relative to the current joint positions
     /// (`ActionMode::Current` or `Offset`), which has no such factor.
-    pub fn scale_ratio(&self, env: &ahc_sim::SimConfig) -> Result<f64, String> {
+    pub fn scale_ratio(&self, env: &ahc_sim::SimConfig) -> Result<f64> {
         let own = &self.cfg.env.sim;
         if own.action_mode != ahc_sim::ActionMode::Default
             || env.action_mode != ahc_sim::ActionMode::Default
         {
-            return Err(format!(
-                "{}: actions relative to the current joint positions (sim.action_mode = \
-                 {:?}) cannot be converted between policies; use \"default\"",
-                self.run.display(),
-                if own.action_mode == ahc_sim::ActionMode::Default {
-                    env.action_mode
-                } else {
-                    own.action_mode
-                }
+            return Err(TrainError::run(
+                &self.run,
+                format!(
+                    "actions relative to the current joint positions (sim.action_mode = {:?}) \
+                     cannot be converted between policies; use \"default\"",
+                    if own.action_mode == ahc_sim::ActionMode::Default {
+                        env.action_mode
+                    } else {
+                        own.action_mode
+                    }
+                ),
             ));
         }
         let r = own.action_scale / env.action_scale;
@@ -146,18 +151,20 @@ impl TeacherPolicy {
             _ => false,
         };
         if !same_schedule {
-            return Err(format!(
-                "{}: sim.upright_action_scale = {:?} over upright_band {:?} and upright_leg_band \
+            return Err(TrainError::run(
+                &self.run,
+                format!(
+                    "sim.upright_action_scale = {:?} over upright_band {:?} and upright_leg_band \
                  {:?} here, {:?} over {:?} and {:?} in the env: a posture-dependent action \
                  scale converts between policies only when both sides share it (up to one \
                  factor)",
-                self.run.display(),
-                own.upright_action_scale,
-                own.upright_band,
-                own.upright_leg_band,
-                env.upright_action_scale,
-                env.upright_band,
-                env.upright_leg_band
+                    own.upright_action_scale,
+                    own.upright_band,
+                    own.upright_leg_band,
+                    env.upright_action_scale,
+                    env.upright_band,
+                    env.upright_leg_band
+                ),
             ));
         }
         Ok(r)
@@ -168,11 +175,7 @@ impl TeacherPolicy {
     /// observation) are turned into the teacher's units first and the mean back into the env's,
     /// so the teacher asks for the joint targets it was trained to. The identity when the
     /// scales agree.
-    pub fn mean_for_env(
-        &self,
-        actor_obs: &[f32],
-        env: &ahc_sim::SimConfig,
-    ) -> Result<Vec<f32>, String> {
+    pub fn mean_for_env(&self, actor_obs: &[f32], env: &ahc_sim::SimConfig) -> Result<Vec<f32>> {
         let r = self.scale_ratio(env)?;
         if (r - 1.0).abs() < 1e-12 {
             return Ok(self.mean(actor_obs));
@@ -190,7 +193,7 @@ impl TeacherPolicy {
     }
 
     /// [`TeacherPolicy::log_std`] in the units of an env's `sim.action_scale`.
-    pub fn log_std_for_env(&self, env: &ahc_sim::SimConfig) -> Result<Vec<f32>, String> {
+    pub fn log_std_for_env(&self, env: &ahc_sim::SimConfig) -> Result<Vec<f32>> {
         let ln_r = self.scale_ratio(env)?.ln() as f32;
         Ok(self.log_std.iter().map(|v| v + ln_r).collect())
     }

@@ -6,6 +6,7 @@
 //! `stream(seed, iteration)`, so no generator state needs saving. The simulated envs restart
 //! their episodes. Adam's state is saved and restored with the weights.
 
+use crate::error::{Result, TrainError};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -168,24 +169,32 @@ impl TrainConfig {
         }
     }
 
-    pub fn validate(&self) -> Result<(), String> {
-        self.env.validate().map_err(|e| e.to_string())?;
+    pub fn validate(&self) -> Result<()> {
+        self.env.validate()?;
         self.ppo.validate()?;
-        self.net.validate().map_err(|e| e.to_string())?;
+        self.net.validate()?;
         if self.num_envs == 0
             || self.iterations == 0
             || self.checkpoint_every == 0
             || self.update_shards == 0
         {
-            return Err(
-                "num_envs, iterations, checkpoint_every and update_shards must be >= 1".into(),
-            );
+            let positive = [
+                ("num_envs", self.num_envs as u64),
+                ("iterations", self.iterations),
+                ("checkpoint_every", self.checkpoint_every),
+                ("update_shards", self.update_shards as u64),
+            ];
+            let (k, v) = positive.iter().find(|(_, v)| *v == 0).expect("one is 0");
+            return Err(TrainError::config(k, v, "must be >= 1"));
         }
         if !(self.num_envs * self.ppo.steps_per_env).is_multiple_of(self.ppo.minibatches) {
-            return Err(format!(
-                "num_envs * ppo.steps_per_env = {} is not divisible by ppo.minibatches = {}",
-                self.num_envs * self.ppo.steps_per_env,
-                self.ppo.minibatches
+            return Err(TrainError::config(
+                "ppo.minibatches",
+                self.ppo.minibatches,
+                format!(
+                    "does not divide num_envs * ppo.steps_per_env = {}",
+                    self.num_envs * self.ppo.steps_per_env
+                ),
             ));
         }
         Ok(())
@@ -207,7 +216,7 @@ pub fn train(
     out: &Path,
     resume: bool,
     command: Vec<String>,
-) -> Result<RunSummary, String> {
+) -> Result<RunSummary> {
     train_until(cfg, out, resume, command, None)
 }
 
@@ -219,13 +228,12 @@ pub fn train_until(
     resume: bool,
     command: Vec<String>,
     max_seconds: Option<f64>,
-) -> Result<RunSummary, String> {
+) -> Result<RunSummary> {
     let wall_start = std::time::Instant::now();
     cfg.validate()?;
     let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
 
-    let vec_env = VecEnv::new(cfg.env.clone(), cfg.num_envs, cfg.threads, cfg.seed)
-        .map_err(|e| e.to_string())?;
+    let vec_env = VecEnv::new(cfg.env.clone(), cfg.num_envs, cfg.threads, cfg.seed)?;
     let teacher_env = TeacherEnv::new(vec_env);
     let (h, d, p) = (
         teacher_env.history_dim(),
@@ -261,13 +269,13 @@ pub fn train_until(
         if let Some(s) = read_run_state::<RunState>(&dir)? {
             let file = dir.join(RUN_STATE_FILE);
             let [a, c] = s.pending_norms;
-            let norm = |v: Vec<f64>, dim| {
-                ahc_nn::RunningNorm::from_vec(dim, &v).map_err(|e| e.to_string())
-            };
             let (da, dc) = (ac.actor_norm.dim, ac.critic_norm.dim);
-            norm(a, da)
-                .and_then(|a| ac.set_pending_norms(a, norm(c, dc)?))
-                .map_err(|e| format!("{}: {e}", file.display()))?;
+            let mut pending = || -> Result<()> {
+                let a = ahc_nn::RunningNorm::from_vec(da, &a)?;
+                let c = ahc_nn::RunningNorm::from_vec(dc, &c)?;
+                ac.set_pending_norms(a, c)
+            };
+            pending().map_err(TrainError::at(&file))?;
             learning_rate = Some(s.learning_rate);
             // Episodes saved under another config (a reward term added, AMP switched) do not
             // fit; they are refused before anything changes, and the run goes on from new
@@ -285,19 +293,19 @@ pub fn train_until(
         if !episodes_restored {
             match std::fs::read(&path) {
                 Ok(bytes) => {
-                    let state: CurriculumState = serde_json::from_slice(&bytes)
-                        .map_err(|e| format!("{}: {e}", path.display()))?;
+                    let state: CurriculumState =
+                        serde_json::from_slice(&bytes).map_err(TrainError::at(&path))?;
                     env.inner
                         .env
                         .restore_curriculum(state)
-                        .map_err(|e| format!("{}: {e}", path.display()))?;
+                        .map_err(TrainError::at(&path))?;
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => eprintln!(
                     "{}: absent (a checkpoint from before curricula were saved): the curricula \
                      start over",
                     path.display()
                 ),
-                Err(e) => return Err(format!("{}: {e}", path.display())),
+                Err(e) => return Err(TrainError::file(&path, e)),
             }
         }
         eprintln!(
@@ -310,10 +318,13 @@ pub fn train_until(
     // that also sets `ppo.group_weights` must agree with it (older run directories do).
     let weights = env.inner.env.group_weights();
     if !cfg.ppo.group_weights.is_empty() && cfg.ppo.group_weights != weights {
-        return Err(format!(
-            "ppo.group_weights = {:?} differs from env.recover.group_weights ({weights:?} in \
-             group order {groups:?}): set the env's weights, the teachers take them from there",
-            cfg.ppo.group_weights
+        return Err(TrainError::config(
+            "ppo.group_weights",
+            format!("{:?}", cfg.ppo.group_weights),
+            format!(
+                "differs from env.recover.group_weights ({weights:?} in group order \
+                 {groups:?}): set the env's weights, the teachers take them from there"
+            ),
         ));
     }
     let mut ppo = Ppo::new(
@@ -337,7 +348,7 @@ pub fn train_until(
     if let Some(lr) = learning_rate {
         ppo.learning_rate = lr;
     }
-    let mut metrics = Metrics::open(&run.path, start).map_err(|e| e.to_string())?;
+    let mut metrics = Metrics::open(&run.path, start)?;
     let progress = Progress::new(
         &format!("train {:?}", cfg.env.task).to_lowercase(),
         start,
@@ -491,7 +502,7 @@ pub fn train_until(
             st.collect_seconds - st.simulation_seconds,
         );
         row.insert("perf/update_seconds".into(), st.update_seconds);
-        metrics.log(it, &row).map_err(|e| e.to_string())?;
+        metrics.log(it, &row)?;
         if summary.first_reward.is_empty() {
             summary.first_reward = st.mean_reward.clone();
         }
@@ -511,7 +522,7 @@ pub fn train_until(
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
             let state = RunState {
                 learning_rate: ppo.learning_rate,
-                env: env.inner.env.snapshot().map_err(|e| e.to_string())?,
+                env: env.inner.env.snapshot()?,
                 amp_rings: env.rings(),
                 pending_norms: ac.pending_norms().map(ahc_nn::RunningNorm::to_vec),
             };
@@ -564,51 +575,46 @@ fn save_checkpoint(
     state: &RunState,
     ckpts: &Checkpoints,
     iteration: u64,
-) -> Result<(), String> {
+) -> Result<()> {
     let run_state = run_state_bytes(state)?;
     let model = ac.model.as_ref().expect("model present between updates");
     let weights = ahc_nn::checkpoint::to_bytes(model)?;
-    ckpts
-        .save(
-            iteration,
-            &[
-                ("model.safetensors", weights),
-                ("optimizer.bpk", ahc_nn::optim_state::to_bytes(&ac.optim)?),
-                ("actor_norm.json", norm_bytes(&ac.actor_norm)),
-                ("critic_norm.json", norm_bytes(&ac.critic_norm)),
-                ("iteration.txt", iteration.to_string().into_bytes()),
-                (
-                    "discriminator.safetensors",
-                    ahc_nn::checkpoint::to_bytes(
-                        amp.disc.as_ref().expect("discriminator present"),
-                    )?,
-                ),
-                ("discriminator_optimizer.bpk", amp.optimizer_bytes()?),
-                ("amp_norm.json", norm_bytes(&amp.norm)),
-                (
-                    "curriculum.json",
-                    serde_json::to_vec(&curriculum).expect("floats serialize"),
-                ),
-                (RUN_STATE_FILE, run_state),
-            ],
-        )
-        .map_err(|e| e.to_string())?;
+    ckpts.save(
+        iteration,
+        &[
+            ("model.safetensors", weights),
+            ("optimizer.bpk", ahc_nn::optim_state::to_bytes(&ac.optim)?),
+            ("actor_norm.json", norm_bytes(&ac.actor_norm)),
+            ("critic_norm.json", norm_bytes(&ac.critic_norm)),
+            ("iteration.txt", iteration.to_string().into_bytes()),
+            (
+                "discriminator.safetensors",
+                ahc_nn::checkpoint::to_bytes(amp.disc.as_ref().expect("discriminator present"))?,
+            ),
+            ("discriminator_optimizer.bpk", amp.optimizer_bytes()?),
+            ("amp_norm.json", norm_bytes(&amp.norm)),
+            (
+                "curriculum.json",
+                serde_json::to_vec(&curriculum).expect("floats serialize"),
+            ),
+            (RUN_STATE_FILE, run_state),
+        ],
+    )?;
     Ok(())
 }
 
 /// Restores weights and normalizers from a checkpoint folder; errors name the file.
-pub fn load_checkpoint(ac: &mut TeacherAc, amp: &mut Amp, dir: &Path) -> Result<(), String> {
+pub fn load_checkpoint(ac: &mut TeacherAc, amp: &mut Amp, dir: &Path) -> Result<()> {
     let path = dir.join("model.safetensors");
-    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
     let model = ac.model.take().expect("model present");
-    let model = ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| e.to_string())?;
+    let model = ahc_nn::checkpoint::from_bytes(model, bytes, &path)?;
     ac.model = Some(model);
     ahc_nn::optim_state::load(&mut ac.optim, &dir.join("optimizer.bpk"))?;
     let disc_path = dir.join("discriminator.safetensors");
-    let bytes = std::fs::read(&disc_path).map_err(|e| format!("{}: {e}", disc_path.display()))?;
+    let bytes = std::fs::read(&disc_path).map_err(TrainError::at(&disc_path))?;
     let disc = amp.disc.take().expect("discriminator present");
-    amp.disc =
-        Some(ahc_nn::checkpoint::from_bytes(disc, bytes, &disc_path).map_err(|e| e.to_string())?);
+    amp.disc = Some(ahc_nn::checkpoint::from_bytes(disc, bytes, &disc_path)?);
     amp.load_optimizer(&dir.join("discriminator_optimizer.bpk"))?;
     amp.refresh_scorer();
     for (name, norm) in [

@@ -18,6 +18,7 @@
 //! "Recovery: balance first"). Actions relative to the current joint positions
 //! (`sim.action_mode` other than "default") convert only at the same scale.
 
+use crate::error::{Result, TrainError};
 use std::path::Path;
 
 use ahc_env::obs::last_action_slots;
@@ -29,32 +30,30 @@ use crate::teacher_run::TrainConfig;
 
 /// Loads `from`'s newest checkpoint into `ac` (a fresh teacher for `cfg`), converting its
 /// actions to `cfg`'s scale; returns a one-line account for the log.
-pub fn warm_start(ac: &mut TeacherAc, cfg: &TrainConfig, from: &Path) -> Result<String, String> {
+pub fn warm_start(ac: &mut TeacherAc, cfg: &TrainConfig, from: &Path) -> Result<String> {
     let src: TrainConfig = read_config(from)?;
+    let init_from = |reason: String| TrainError::config("init_from", from.display(), reason);
     let (iteration, dir) = Checkpoints::new(from, 0).latest().ok_or_else(|| {
-        format!(
-            "init_from = {}: no complete checkpoint in {}",
-            from.display(),
+        init_from(format!(
+            "no complete checkpoint in {}",
             from.join("checkpoints").display()
-        )
+        ))
     })?;
     if src.env.task != cfg.env.task {
-        return Err(format!(
-            "init_from = {}: a {:?} teacher cannot start a {:?} run",
-            from.display(),
-            src.env.task,
-            cfg.env.task
-        ));
+        return Err(init_from(format!(
+            "a {:?} teacher cannot start a {:?} run",
+            src.env.task, cfg.env.task
+        )));
     }
-    let k = factor(&src, cfg).map_err(|e| format!("init_from = {}: {e}", from.display()))?;
+    let k = factor(&src, cfg).map_err(|e| init_from(e.to_string()))?;
     let path = dir.join("model.safetensors");
-    let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
     let model = ac.model.take().expect("a fresh teacher has its model");
     let model = ahc_nn::checkpoint::from_bytes(model, bytes, &path).map_err(|e| {
-        format!(
+        init_from(format!(
             "{e} (init_from needs the same network sizes: net.* of {} and of this run)",
             from.join("config.toml").display()
-        )
+        ))
     })?;
     ac.model = Some(if k == 1.0 {
         model
@@ -95,11 +94,11 @@ fn upright_scale(cfg: &TrainConfig) -> f64 {
 
 /// `k = u_source / u_target`; an error where actions relative to the current joint positions
 /// would need a factor other than 1.
-fn factor(src: &TrainConfig, dst: &TrainConfig) -> Result<f64, String> {
+fn factor(src: &TrainConfig, dst: &TrainConfig) -> Result<f64> {
     let k = upright_scale(src) / upright_scale(dst);
     let relative = |c: &TrainConfig| c.env.sim.action_mode != ahc_sim::ActionMode::Default;
     if (k - 1.0).abs() > 1e-12 && (relative(src) || relative(dst)) {
-        return Err(format!(
+        return Err(TrainError::Text(format!(
             "the upright action scales differ ({} -> {}) and actions relative to the current \
              joint positions (sim.action_mode {:?} -> {:?}) cannot be converted; use \
              \"default\" or the same scale",
@@ -107,7 +106,7 @@ fn factor(src: &TrainConfig, dst: &TrainConfig) -> Result<f64, String> {
             upright_scale(dst),
             src.env.sim.action_mode,
             dst.env.sim.action_mode
-        ));
+        )));
     }
     Ok(if (k - 1.0).abs() <= 1e-12 { 1.0 } else { k })
 }

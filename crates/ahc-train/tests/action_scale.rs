@@ -53,6 +53,7 @@ fn a_teacher_at_scale_1_acts_in_a_quarter_scale_env_through_the_joint_targets() 
         ..quarter
     };
     let e = t.mean_for_env(&rows, &current).unwrap_err();
-    assert!(e.contains("action_mode"), "{e}");
+    assert!(matches!(e, ahc_train::TrainError::Run { .. }), "{e:?}");
+    assert!(e.to_string().contains("action_mode"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

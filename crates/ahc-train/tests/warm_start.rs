@@ -93,7 +93,9 @@ fn a_warm_start_keeps_the_upright_joint_targets_and_checks_its_source() {
 
     // Other network sizes: an error naming the file and the reason.
     cfg.net.actor_hidden = vec![32, 32];
-    let e = train(cfg, &base.join("other"), false, Vec::new()).unwrap_err();
+    let e = train(cfg, &base.join("other"), false, Vec::new())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("model.safetensors") && e.contains("network sizes"),
         "{e}"

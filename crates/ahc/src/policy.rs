@@ -34,7 +34,10 @@ impl EvalPolicy for TeacherEval {
     fn act(&mut self, x: &PolicyInput) -> Result<Vec<f32>, String> {
         ahc_rl::teacher_env::write_actor_rows(x.history, x.obs, x.privileged, x.n, &mut self.row);
         // In the evaluation env's action units (a teacher may use another action scale).
-        self.teacher.mean_for_env(&self.row, x.sim)
+        // EvalPolicy's errors are text.
+        self.teacher
+            .mean_for_env(&self.row, x.sim)
+            .map_err(|e| e.to_string())
     }
     fn multi_behavior(&self) -> bool {
         false

@@ -224,7 +224,7 @@ fn unknown_ablation_is_an_error() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(
-        e.contains("/nonexistent") || e.contains("--ablation xx"),
+        e.contains("/nonexistent") || e.contains("--ablation = xx"),
         "{e}"
     );
 }

@@ -211,6 +211,6 @@ fn amp_trains_from_a_directory_of_lafan_csvs() {
     let o = run(&root.join("run-bad"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
-    assert!(err.contains("walk4_bad.csv frame 5"), "{err}");
+    assert!(err.contains("walk4_bad.csv: frame 5"), "{err}");
     let _ = std::fs::remove_dir_all(&root);
 }
