@@ -16,6 +16,7 @@ use crate::teacher_run::{Preset, TrainConfig};
 pub struct DistillConfig {
     /// Which preset the values started from (informative).
     pub preset: String,
+    /// Seed of every random stream of the run (envs, initial weights, minibatches).
     pub seed: u64,
     /// Run directory of the walking teacher.
     pub walk_teacher: PathBuf,
@@ -44,6 +45,7 @@ pub struct DistillConfig {
     pub sample_actions: bool,
     /// Gradient-norm clip.
     pub max_grad_norm: f32,
+    /// Iterations between checkpoints.
     pub checkpoint_every: u64,
     /// Checkpoints kept (0 = all).
     pub keep_checkpoints: usize,

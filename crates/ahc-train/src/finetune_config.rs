@@ -79,7 +79,9 @@ impl Ablation {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FinetuneConfig {
+    /// Which preset the values started from (informative).
     pub preset: String,
+    /// Seed of every random stream of the run (envs, initial weights, minibatches).
     pub seed: u64,
     /// The distillation run whose student starts the shared actor.
     pub from: PathBuf,
@@ -91,12 +93,15 @@ pub struct FinetuneConfig {
     /// PPO settings; `learning_rate` is the critics'; the adaptive rate is off (the actor's rate
     /// must be the same on every worker).
     pub ppo: PpoConfig,
+    /// How the two tasks' actor gradients combine (PCGrad or a plain sum).
     pub surgery: SurgeryMode,
+    /// One critic set per behavior or one shared by both (the paper's BC / SC).
     pub critics: CriticMode,
     /// Weights of the recovery reward groups in the multi-critic advantage (behavior critics)
     /// or in the summed reward (shared critic); empty: the recovery env's
     /// `recover.group_weights`.
     pub recover_group_weights: Vec<f32>,
+    /// Iterations between checkpoints.
     pub checkpoint_every: u64,
     pub keep_checkpoints: usize,
     /// Simulation threads per worker (0 = one per core, shared by the workers).

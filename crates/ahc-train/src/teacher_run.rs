@@ -33,6 +33,7 @@ use crate::teacher_ac::{TeacherAc, teacher};
 pub struct TrainConfig {
     /// Which preset the values started from (informative).
     pub preset: String,
+    /// Seed of every random stream of the run (envs, initial weights, minibatches).
     pub seed: u64,
     pub num_envs: usize,
     /// PPO iterations in total.

@@ -60,7 +60,7 @@ pub fn load(run: &Path) -> Result<Loaded> {
         )
     })?;
     if toml::from_str::<ahc_train::teacher_run::TrainConfig>(&text).is_ok() {
-        let teacher = TeacherPolicy::load(run).map_err(|e| anyhow!(e))?;
+        let teacher = TeacherPolicy::load(run)?;
         let task = teacher.cfg.env.task;
         return Ok(Loaded::Teacher(
             TeacherEval {
@@ -71,6 +71,6 @@ pub fn load(run: &Path) -> Result<Loaded> {
             task,
         ));
     }
-    let (spec, _) = ahc_train::export::load_student_spec(run).map_err(|e| anyhow!(e))?;
+    let (spec, _) = ahc_train::export::load_student_spec(run)?;
     Ok(Loaded::Student(ahc_deploy::SpecPolicy::new(spec, name)))
 }

@@ -65,6 +65,36 @@ fn train_lists_its_keys_with_the_overridden_values_and_trains_nothing() {
 }
 
 #[test]
+fn distill_lists_its_keys_with_the_overridden_values_and_distills_nothing() {
+    let policies = concat!(env!("CARGO_MANIFEST_DIR"), "/../../policies");
+    let (walk, recover) = (
+        format!("{policies}/walk-teacher"),
+        format!("{policies}/recover-in-training"),
+    );
+    let (ok, out, err) = ahc(&[
+        "distill",
+        "--walk",
+        &walk,
+        "--recover",
+        &recover,
+        "--set",
+        "kl_coef=2.5",
+        "--list-keys",
+    ]);
+    assert!(ok, "{err}");
+    let row = |key: &str| {
+        out.lines()
+            .find(|l| l.split_whitespace().next() == Some(key))
+            .unwrap_or_else(|| panic!("{key} not listed:\n{out}"))
+            .to_string()
+    };
+    assert!(row("kl_coef").contains("2.5"), "{}", row("kl_coef"));
+    assert!(row("walk_env.sim.action_scale").contains("float"));
+    assert!(row("net.moe_experts").contains("integer"));
+    assert!(!out.contains("distillation loss"), "it distilled: {out}");
+}
+
+#[test]
 fn every_subcommand_has_help_and_a_readme_row() {
     let (ok, out, _) = ahc(&["--help"]);
     assert!(ok);

@@ -80,6 +80,31 @@ fn threads_and_mpi_agree_and_a_killed_run_resumes() {
     let root = scratch("agree");
     let d = student(&root);
 
+    // --list-keys: the keys with the values after --ablation and --set, and no run.
+    let keys = ok(ahc()
+        .args([
+            "finetune",
+            "--from",
+            d.to_str().unwrap(),
+            "--ablation",
+            "sc-nopc",
+        ])
+        .args(["--set", "actor_learning_rate=0.0002", "--list-keys"]));
+    let row = |key: &str| {
+        keys.lines()
+            .find(|l| l.split_whitespace().next() == Some(key))
+            .unwrap_or_else(|| panic!("{key} not listed:\n{keys}"))
+            .to_string()
+    };
+    assert!(
+        row("actor_learning_rate").contains("0.0002"),
+        "{}",
+        row("actor_learning_rate")
+    );
+    assert!(row("critics").contains("\"shared\""), "{}", row("critics"));
+    assert!(row("recover_env.recover.episode_length").contains("float"));
+    assert!(!keys.contains("gradient cosine"), "it fine-tuned: {keys}");
+
     // Threads.
     let t = root.join("threads");
     ok(ahc().args(finetune_args(&d, &t, 2)));

@@ -13,7 +13,7 @@ use ahc_train::distill::distill;
 use ahc_train::distill_config::DistillConfig;
 use ahc_train::overrides::apply_overrides;
 use ahc_train::teacher_run::Preset;
-use anyhow::{Result, anyhow};
+use anyhow::Result;
 
 use super::bench_finetune::{mean_after_first, start_bench};
 use super::pipeline::{Plan, run_stages};
@@ -62,10 +62,10 @@ pub fn bench_distill(a: DistillBenchArgs) -> Result<()> {
     if let Some(n) = a.envs_per_behavior {
         sets.push(format!("envs_per_behavior={n}"));
     }
-    let base = DistillConfig::preset(Preset::Cpu, &walk, &recover).map_err(|e| anyhow!(e))?;
-    let cfg = apply_overrides(&base, &sets).map_err(|e| anyhow!(e))?;
+    let base = DistillConfig::preset(Preset::Cpu, &walk, &recover)?;
+    let cfg = apply_overrides(&base, &sets)?;
     let run = a.out.join("distill");
-    distill(cfg.clone(), &run, false, std::env::args().collect(), None).map_err(|e| anyhow!(e))?;
+    distill(cfg.clone(), &run, false, std::env::args().collect(), None)?;
     let cols = ahc_run::metrics::read_csv(&run.join("metrics.csv"))?;
     let sps = mean_after_first(&cols, "perf/steps_per_second")?;
     let sim = mean_after_first(&cols, "perf/simulation_seconds")?;

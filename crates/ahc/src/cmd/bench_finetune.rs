@@ -140,11 +140,7 @@ pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
         format!("envs_per_task={}", a.envs_per_task),
         "checkpoint_every=1000000".to_string(),
     ];
-    let cfg = apply_overrides(
-        &FinetuneConfig::preset(Preset::Cpu, &from).map_err(|e| anyhow!(e))?,
-        &sets,
-    )
-    .map_err(|e| anyhow!(e))?;
+    let cfg = apply_overrides(&FinetuneConfig::preset(Preset::Cpu, &from)?, &sets)?;
     let steps = (2 * cfg.envs_per_task * cfg.ppo.steps_per_env) as f64;
 
     eprintln!("\n== threads: 2 task workers in this process ==");
@@ -155,8 +151,7 @@ pub fn bench_finetune(a: FinetuneBenchArgs) -> Result<()> {
         false,
         std::env::args().collect(),
         None,
-    )
-    .map_err(|e| anyhow!(e))?;
+    )?;
     let mut rows = vec![("threads", split(&threads, steps)?)];
 
     let mpi = a.out.join("mpi");

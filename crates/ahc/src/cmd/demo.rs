@@ -185,7 +185,7 @@ pub fn run(a: Args) -> Result<()> {
     )?;
 
     let bundle = a.out.join("bundle");
-    let (spec, env) = ahc_train::export::load_student_spec(ahc_run).map_err(|e| anyhow!(e))?;
+    let (spec, env) = ahc_train::export::load_student_spec(ahc_run)?;
     ahc_deploy::export_bundle(spec, &env, &bundle).map_err(|e| anyhow!("{e}"))?;
 
     let mut md = String::new();

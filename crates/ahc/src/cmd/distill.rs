@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use ahc_train::distill::distill;
 use ahc_train::distill_config::DistillConfig;
 use ahc_train::overrides::apply_overrides;
-use anyhow::{Result, anyhow};
+use anyhow::Result;
 
 use super::train::PresetArg;
 
@@ -35,6 +35,10 @@ pub struct Args {
     /// Stop (with a checkpoint) after the iteration that ends past this many minutes.
     #[arg(long)]
     minutes: Option<f64>,
+    /// Print every key --set takes (type, value in the preset for these teachers after the
+    /// --set overrides, and the first line of its doc) instead of distilling.
+    #[arg(long, conflicts_with_all = ["resume", "out"])]
+    list_keys: bool,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -54,13 +58,15 @@ pub fn run(a: Args) -> Result<()> {
                 a.preset.into(),
                 walk.expect("clap requires --walk"),
                 recover.expect("clap requires --recover"),
-            )
-            .map_err(|e| anyhow!(e))?;
+            )?;
             let mut sets = a.sets.clone();
             if let Some(n) = a.iterations {
                 sets.push(format!("iterations={n}"));
             }
-            let cfg = apply_overrides(&base, &sets).map_err(|e| anyhow!(e))?;
+            let cfg = apply_overrides(&base, &sets)?;
+            if a.list_keys {
+                return super::print_keys(&cfg);
+            }
             let out = a.out.clone().unwrap_or_else(|| {
                 let t = std::time::SystemTime::now()
                     .duration_since(std::time::UNIX_EPOCH)
@@ -70,7 +76,7 @@ pub fn run(a: Args) -> Result<()> {
             (cfg, out, false)
         }
     };
-    let s = distill(cfg, &out, resume, command, limit).map_err(|e| anyhow!(e))?;
+    let s = distill(cfg, &out, resume, command, limit)?;
     println!(
         "run {}: {} iterations; distillation loss {:.4} -> {:.4}",
         s.run_dir.display(),

@@ -21,7 +21,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let (spec, env) = ahc_train::export::load_student_spec(&a.policy).map_err(|e| anyhow!(e))?;
+    let (spec, env) = ahc_train::export::load_student_spec(&a.policy)?;
     let out = a.out.unwrap_or_else(|| a.policy.join("bundle"));
     if let Some(p) = &a.onnx {
         ahc_onnx::write_onnx(&spec, p).map_err(|e| anyhow!("{e}"))?;

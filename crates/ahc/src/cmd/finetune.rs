@@ -36,6 +36,10 @@ pub struct Args {
     /// Stop (with a checkpoint) after the iteration that ends past this many minutes.
     #[arg(long)]
     minutes: Option<f64>,
+    /// Print every key --set takes (type, value in the preset for this student, after
+    /// --ablation and the --set overrides, and the first line of its doc) instead of training.
+    #[arg(long, conflicts_with_all = ["resume", "out"])]
+    list_keys: bool,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -50,9 +54,9 @@ pub fn run(a: Args) -> Result<()> {
         ),
         None => {
             let from = a.from.as_ref().expect("clap requires --from");
-            let mut base = FinetuneConfig::preset(a.preset.into(), from).map_err(|e| anyhow!(e))?;
+            let mut base = FinetuneConfig::preset(a.preset.into(), from)?;
             if let Some(ab) = &a.ablation {
-                let (critics, surgery) = Ablation::parse(ab).map_err(|e| anyhow!(e))?.settings();
+                let (critics, surgery) = Ablation::parse(ab)?.settings();
                 base.critics = critics;
                 base.surgery = surgery;
             }
@@ -60,7 +64,10 @@ pub fn run(a: Args) -> Result<()> {
             if let Some(n) = a.iterations {
                 sets.push(format!("iterations={n}"));
             }
-            let cfg = apply_overrides(&base, &sets).map_err(|e| anyhow!(e))?;
+            let cfg = apply_overrides(&base, &sets)?;
+            if a.list_keys {
+                return super::print_keys(&cfg);
+            }
             let out = match &a.out {
                 Some(o) => o.clone(),
                 None if ahc_exchange::launched_under_mpi() => {
@@ -77,7 +84,7 @@ pub fn run(a: Args) -> Result<()> {
         }
     };
     let limit = a.minutes.map(|m| m * 60.0);
-    if let Some(s) = finetune(cfg, &out, resume, command, limit).map_err(|e| anyhow!(e))? {
+    if let Some(s) = finetune(cfg, &out, resume, command, limit)? {
         println!(
             "run {}: {} iterations; gradient cosine before/after surgery (last iteration) {:+.3} / {:+.3}",
             s.run_dir.display(),

@@ -38,7 +38,7 @@ where
             sets.join(" --set ")
         );
     }
-    let mut cfg: C = ahc_train::run_setup::read_config(dir).map_err(|e| anyhow::anyhow!(e))?;
+    let mut cfg: C = ahc_train::run_setup::read_config(dir)?;
     if let Some(n) = iterations.filter(|n| *total(&mut cfg) != *n) {
         let path = dir.join("config.toml");
         eprintln!("{}: iterations {} -> {n}", path.display(), total(&mut cfg));
@@ -47,4 +47,20 @@ where
         ahc_atomic::write(&path, text.as_bytes())?;
     }
     Ok(cfg)
+}
+
+/// `--list-keys`: prints every `--set` key of `cfg`'s type with its type, its value in `cfg`
+/// and the first line of its doc (`ahc_train::overrides::list_keys`). A closed pipe
+/// (`ahc train --list-keys | head`) ends the listing quietly.
+pub fn print_keys<C>(cfg: &C) -> anyhow::Result<()>
+where
+    C: schemars::JsonSchema + serde::Serialize,
+{
+    use std::io::Write;
+    let keys = ahc_train::overrides::list_keys(cfg)?;
+    let table = ahc_train::overrides::keys_table(&keys);
+    match std::io::stdout().lock().write_all(table.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
+    }
 }

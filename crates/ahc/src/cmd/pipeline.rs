@@ -104,7 +104,7 @@ fn stage_config<C: serde::de::DeserializeOwned>(
     fresh: impl FnOnce() -> Result<C>,
 ) -> Result<(C, bool)> {
     if dir.join("meta.json").is_file() {
-        Ok((read_config(dir).map_err(|e| anyhow!(e))?, true))
+        Ok((read_config(dir)?, true))
     } else {
         Ok((fresh()?, false))
     }
@@ -170,8 +170,7 @@ pub fn run_stages(plan: &Plan, n: usize) -> Result<(Tree, Vec<StageEnd>)> {
     if n > 2 {
         ends.push(stage(STAGES[2], &t.student, plan.budgets[2], || {
             let (cfg, resume) = stage_config(&t.student, || {
-                let base = DistillConfig::preset(plan.preset, &t.walk, &t.recover)
-                    .map_err(|e| anyhow!(e))?;
+                let base = DistillConfig::preset(plan.preset, &t.walk, &t.recover)?;
                 apply_overrides(&base, &plan.sets[2]).map_err(|e| anyhow!("distill overrides: {e}"))
             })?;
             let target = cfg.iterations;
@@ -189,8 +188,7 @@ pub fn run_stages(plan: &Plan, n: usize) -> Result<(Tree, Vec<StageEnd>)> {
     if n > 3 {
         ends.push(stage(STAGES[3], &t.ahc, plan.budgets[3], || {
             let (cfg, resume) = stage_config(&t.ahc, || {
-                let base =
-                    FinetuneConfig::preset(plan.preset, &t.student).map_err(|e| anyhow!(e))?;
+                let base = FinetuneConfig::preset(plan.preset, &t.student)?;
                 apply_overrides(&base, &plan.sets[3])
                     .map_err(|e| anyhow!("finetune overrides: {e}"))
             })?;

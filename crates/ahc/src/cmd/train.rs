@@ -64,7 +64,7 @@ pub fn run(a: Args) -> Result<()> {
             super::resume_config(dir, &a.sets, a.iterations, |c: &mut TrainConfig| {
                 &mut c.iterations
             })?;
-        let s = train(cfg, dir, true, command).map_err(|e| anyhow!(e))?;
+        let s = train(cfg, dir, true, command)?;
         println!(
             "run {} at iteration {}",
             s.run_dir.display(),
@@ -80,12 +80,10 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(n) = a.iterations {
         sets.push(format!("iterations={n}"));
     }
-    let mut cfg = apply_overrides(&base, &sets).map_err(|e| anyhow!(e))?;
+    let mut cfg = apply_overrides(&base, &sets)?;
     cfg.env.task = task;
     if a.list_keys {
-        let keys = ahc_train::overrides::list_keys(&cfg).map_err(|e| anyhow!(e))?;
-        print!("{}", ahc_train::overrides::keys_table(&keys));
-        return Ok(());
+        return super::print_keys(&cfg);
     }
     if let Some(dir) = &a.motions {
         let abs =
@@ -104,7 +102,7 @@ pub fn run(a: Args) -> Result<()> {
             .map_or(0, |d| d.as_secs());
         PathBuf::from(format!("runs/{:?}-{t}", cfg.env.task).to_lowercase())
     });
-    let s = train(cfg, &out, false, command).map_err(|e| anyhow!(e))?;
+    let s = train(cfg, &out, false, command)?;
     let fmt = |v: &[f64]| {
         v.iter()
             .map(|x| format!("{x:.4}"))
