@@ -35,6 +35,15 @@ fn listed_subcommands(help: &str) -> Vec<String> {
         .collect()
 }
 
+/// The `--list-keys` line of `key`.
+fn listed_key(listing: &str, key: &str) -> String {
+    listing
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some(key))
+        .unwrap_or_else(|| panic!("{key} not listed:\n{listing}"))
+        .to_string()
+}
+
 #[test]
 fn train_lists_its_keys_with_the_overridden_values_and_trains_nothing() {
     let (ok, out, err) = ahc(&[
@@ -46,12 +55,7 @@ fn train_lists_its_keys_with_the_overridden_values_and_trains_nothing() {
         "--list-keys",
     ]);
     assert!(ok, "{err}");
-    let row = |key: &str| {
-        out.lines()
-            .find(|l| l.split_whitespace().next() == Some(key))
-            .unwrap_or_else(|| panic!("{key} not listed:\n{out}"))
-            .to_string()
-    };
+    let row = |key: &str| listed_key(&out, key);
     let lr = row("ppo.learning_rate");
     assert!(lr.contains("float") && lr.contains("0.0005"), "{lr}");
     assert!(row("num_envs").contains("integer"), "{}", row("num_envs"));
@@ -82,12 +86,7 @@ fn distill_lists_its_keys_with_the_overridden_values_and_distills_nothing() {
         "--list-keys",
     ]);
     assert!(ok, "{err}");
-    let row = |key: &str| {
-        out.lines()
-            .find(|l| l.split_whitespace().next() == Some(key))
-            .unwrap_or_else(|| panic!("{key} not listed:\n{out}"))
-            .to_string()
-    };
+    let row = |key: &str| listed_key(&out, key);
     assert!(row("kl_coef").contains("2.5"), "{}", row("kl_coef"));
     assert!(row("walk_env.sim.action_scale").contains("float"));
     assert!(row("net.moe_experts").contains("integer"));
