@@ -97,7 +97,6 @@ pub fn distill(
         TeacherPolicy::load(&cfg.walk_teacher)?,
         TeacherPolicy::load(&cfg.recover_teacher)?,
     ];
-    let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
     let n = cfg.envs_per_behavior;
     let mut pools = [
         TeacherEnv::new(VecEnv::new(cfg.walk_env.clone(), n, cfg.threads, cfg.seed)?),
@@ -120,6 +119,8 @@ pub fn distill(
             ));
         }
     }
+    // Bad input is caught above, before the run directory exists.
+    let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
     let teacher_w = pools[0].actor_obs_dim();
     // Each teacher's log std in the student's action units.
     let teacher_ls = [

@@ -232,8 +232,8 @@ pub fn train_until(
 ) -> Result<RunSummary> {
     let wall_start = std::time::Instant::now();
     cfg.validate()?;
-    let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
-
+    // Whatever bad input can break is built and checked before the run directory exists, so a
+    // new run that fails to start leaves nothing behind to block its retry.
     let vec_env = VecEnv::new(cfg.env.clone(), cfg.num_envs, cfg.threads, cfg.seed)?;
     let teacher_env = TeacherEnv::new(vec_env);
     let (h, d, p) = (
@@ -257,11 +257,33 @@ pub fn train_until(
         cfg.seed,
     );
     ac.update_shards = cfg.update_shards;
-    let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
-    let mut learning_rate = None;
-    if let (0, Some(from)) = (start, &cfg.init_from) {
+    // The group weights come from the env config (`env.recover.group_weights`); a config
+    // that also sets `ppo.group_weights` must agree with it (older run directories do).
+    let weights = env.inner.env.group_weights();
+    if !cfg.ppo.group_weights.is_empty() && cfg.ppo.group_weights != weights {
+        return Err(TrainError::config(
+            "ppo.group_weights",
+            format!("{:?}", cfg.ppo.group_weights),
+            format!(
+                "differs from env.recover.group_weights ({weights:?} in group order \
+                 {groups:?}): set the env's weights, the teachers take them from there"
+            ),
+        ));
+    }
+    let warm = match (&cfg.init_from, resume) {
+        (Some(from), false) => Some(crate::warm_start::warm_start(&mut ac, &cfg, from)?),
+        _ => None,
+    };
+    let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
+    if let (true, 0, Some(from)) = (resume, start, &cfg.init_from) {
+        // A resumed run that never saved a checkpoint starts as it was meant to.
         eprintln!("{}", crate::warm_start::warm_start(&mut ac, &cfg, from)?);
     }
+    if let Some(line) = warm {
+        eprintln!("{line}");
+    }
+    let ckpts = Checkpoints::new(&run.path, cfg.keep_checkpoints);
+    let mut learning_rate = None;
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_checkpoint(&mut ac, &mut env.amp, &dir)?;
@@ -314,19 +336,6 @@ pub fn train_until(
             run.path.display(),
             dir.display()
         );
-    }
-    // The group weights come from the env config (`env.recover.group_weights`); a config
-    // that also sets `ppo.group_weights` must agree with it (older run directories do).
-    let weights = env.inner.env.group_weights();
-    if !cfg.ppo.group_weights.is_empty() && cfg.ppo.group_weights != weights {
-        return Err(TrainError::config(
-            "ppo.group_weights",
-            format!("{:?}", cfg.ppo.group_weights),
-            format!(
-                "differs from env.recover.group_weights ({weights:?} in group order \
-                 {groups:?}): set the env's weights, the teachers take them from there"
-            ),
-        ));
     }
     let mut ppo = Ppo::new(
         PpoConfig {

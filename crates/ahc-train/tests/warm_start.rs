@@ -100,5 +100,10 @@ fn a_warm_start_keeps_the_upright_joint_targets_and_checks_its_source() {
         e.contains("model.safetensors") && e.contains("network sizes"),
         "{e}"
     );
+    // A new run that fails to start leaves no run directory behind to block its retry.
+    assert!(
+        !base.join("other").exists(),
+        "a failed start left its run directory"
+    );
     let _ = std::fs::remove_dir_all(&base);
 }
