@@ -132,17 +132,14 @@ impl DistillConfig {
             ));
         }
         self.net.validate()?;
-        let positive = [
-            ("envs_per_behavior", self.envs_per_behavior),
-            ("steps_per_env", self.steps_per_env),
-            ("epochs", self.epochs),
-            ("minibatches", self.minibatches),
-            ("iterations", self.iterations as usize),
-            ("checkpoint_every", self.checkpoint_every as usize),
-        ];
-        if let Some((k, v)) = positive.iter().find(|(_, v)| *v == 0) {
-            return Err(TrainError::config(k, v, "must be >= 1"));
-        }
+        crate::error::require_positive(&[
+            ("envs_per_behavior", self.envs_per_behavior as u64),
+            ("steps_per_env", self.steps_per_env as u64),
+            ("epochs", self.epochs as u64),
+            ("minibatches", self.minibatches as u64),
+            ("iterations", self.iterations),
+            ("checkpoint_every", self.checkpoint_every),
+        ])?;
         if 2 * self.envs_per_behavior * self.steps_per_env < self.minibatches {
             return Err(TrainError::config(
                 "minibatches",

@@ -86,6 +86,31 @@ impl TrainError {
     }
 }
 
+/// The first of `fields` (config key, value) that is 0, as an error "must be >= 1".
+pub fn require_positive(fields: &[(&str, u64)]) -> Result<()> {
+    match fields.iter().find(|(_, v)| *v == 0) {
+        Some((k, v)) => Err(TrainError::config(k, v, "must be >= 1")),
+        None => Ok(()),
+    }
+}
+
+/// `ppo.minibatches` must divide the samples of an iteration (`samples_key`, e.g.
+/// `num_envs * ppo.steps_per_env`, equal to `samples`).
+pub fn require_minibatches_divide(
+    minibatches: usize,
+    samples_key: &str,
+    samples: usize,
+) -> Result<()> {
+    if samples.is_multiple_of(minibatches) {
+        return Ok(());
+    }
+    Err(TrainError::config(
+        "ppo.minibatches",
+        minibatches,
+        format!("does not divide {samples_key} = {samples}"),
+    ))
+}
+
 /// The text errors of the lower layers into [`TrainError::Text`].
 impl From<String> for TrainError {
     fn from(e: String) -> Self {

@@ -183,24 +183,16 @@ impl FinetuneConfig {
                  would leave the others waiting in the gradient exchange",
             ));
         }
-        let positive = [
+        crate::error::require_positive(&[
             ("envs_per_task", self.envs_per_task as u64),
             ("iterations", self.iterations),
             ("checkpoint_every", self.checkpoint_every),
-        ];
-        if let Some((k, v)) = positive.iter().find(|(_, v)| *v == 0) {
-            return Err(TrainError::config(k, v, "must be >= 1"));
-        }
-        if !(self.envs_per_task * self.ppo.steps_per_env).is_multiple_of(self.ppo.minibatches) {
-            return Err(TrainError::config(
-                "ppo.minibatches",
-                self.ppo.minibatches,
-                format!(
-                    "does not divide envs_per_task * ppo.steps_per_env = {}",
-                    self.envs_per_task * self.ppo.steps_per_env
-                ),
-            ));
-        }
+        ])?;
+        crate::error::require_minibatches_divide(
+            self.ppo.minibatches,
+            "envs_per_task * ppo.steps_per_env",
+            self.envs_per_task * self.ppo.steps_per_env,
+        )?;
         if !(self.actor_learning_rate > 0.0) {
             return Err(TrainError::config(
                 "actor_learning_rate",

@@ -174,30 +174,17 @@ impl TrainConfig {
         self.env.validate()?;
         self.ppo.validate()?;
         self.net.validate()?;
-        if self.num_envs == 0
-            || self.iterations == 0
-            || self.checkpoint_every == 0
-            || self.update_shards == 0
-        {
-            let positive = [
-                ("num_envs", self.num_envs as u64),
-                ("iterations", self.iterations),
-                ("checkpoint_every", self.checkpoint_every),
-                ("update_shards", self.update_shards as u64),
-            ];
-            let (k, v) = positive.iter().find(|(_, v)| *v == 0).expect("one is 0");
-            return Err(TrainError::config(k, v, "must be >= 1"));
-        }
-        if !(self.num_envs * self.ppo.steps_per_env).is_multiple_of(self.ppo.minibatches) {
-            return Err(TrainError::config(
-                "ppo.minibatches",
-                self.ppo.minibatches,
-                format!(
-                    "does not divide num_envs * ppo.steps_per_env = {}",
-                    self.num_envs * self.ppo.steps_per_env
-                ),
-            ));
-        }
+        crate::error::require_positive(&[
+            ("num_envs", self.num_envs as u64),
+            ("iterations", self.iterations),
+            ("checkpoint_every", self.checkpoint_every),
+            ("update_shards", self.update_shards as u64),
+        ])?;
+        crate::error::require_minibatches_divide(
+            self.ppo.minibatches,
+            "num_envs * ppo.steps_per_env",
+            self.num_envs * self.ppo.steps_per_env,
+        )?;
         Ok(())
     }
 }
