@@ -164,6 +164,7 @@ pub fn sim2sim_eval_configs(
     sim.upright_action_scale = trained.upright_action_scale;
     sim.upright_band = trained.upright_band;
     sim.upright_leg_band = trained.upright_leg_band;
+    sim.upright_shin_band = trained.upright_shin_band;
     sim.gains = trained.gains.clone();
     sim.foot_friction = cfg.friction;
     let mut randomization = eval_cfg.randomization.clone();

@@ -177,14 +177,15 @@ fn pd_500hz_env_and_runtime_agree_bit_for_bit() {
     check_task(cfg, 9, "parity-500hz");
 }
 
-/// `sim.upright_action_scale`: the runtime takes the scale of the pelvis's posture from the
-/// IMU's gravity as the simulator does (a random student falls from standing, so its steps
+/// `sim.upright_action_scale` (with the shin band): the runtime takes the scale of the
+/// posture from the IMU's gravity and the joint encoders as the simulator does (a random student falls from standing, so its steps
 /// cross the band).
 #[test]
 fn posture_dependent_action_scale_env_and_runtime_agree_bit_for_bit() {
     let mut cfg = EnvConfig::walk();
     cfg.sim.action_scale = 1.0;
     cfg.sim.upright_action_scale = Some(0.25);
+    cfg.sim.upright_shin_band = Some([0.3, 0.6]);
     let (resets, tilted) = check_task(cfg, 10, "parity-upright");
     assert!(
         resets >= 1 && tilted >= 10,

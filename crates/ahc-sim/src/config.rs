@@ -176,6 +176,14 @@ pub struct SimConfig {
     /// scale moves from `upright_action_scale` (at `[0]` and below) back to `action_scale` (at
     /// `[1]` and above): an upright robot that sits or kneels keeps the large scale.
     pub upright_leg_band: [f64; 2],
+    /// Shin uprightness band [cos of the shins' tilt from the vertical, mean of the two legs,
+    /// [`crate::pd::shin_uprightness`]] over which the action scale moves from
+    /// `action_scale` (at `[0]` and below) to `upright_action_scale` (at `[1]` and above);
+    /// `None` (the default): no shin weight. The default pose has 0.94, a deep squat about
+    /// 0.6, sitting or kneeling (shins near horizontal) 0.2 or less: set, a robot that sits
+    /// upright keeps the large scale even with its legs near the default pose's deviation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upright_shin_band: Option<[f64; 2]>,
     /// What an action is relative to: the default pose (the paper's convention, every walking
     /// teacher and the student) or the current joint positions (HoST's recovery convention).
     pub action_mode: ActionMode,
@@ -230,6 +238,7 @@ impl Default for SimConfig {
             upright_action_scale: None,
             upright_band: [0.5, 0.9],
             upright_leg_band: [0.2, 0.5],
+            upright_shin_band: None,
             action_mode: ActionMode::Default,
             gains: PdGains::default(),
             default_pose: pose.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
@@ -260,6 +269,7 @@ impl SimConfig {
             upright: self.upright_action_scale,
             tilt_band: self.upright_band,
             leg_band: self.upright_leg_band,
+            shin_band: self.upright_shin_band,
         }
     }
 
@@ -372,6 +382,15 @@ impl SimConfig {
                 format!("{:?}", self.upright_leg_band),
                 "must be [lo, hi] with 0 <= lo < hi [rad, RMS leg deviation]",
             );
+        }
+        if let Some(band @ [lo, hi]) = self.upright_shin_band {
+            if !(-1.0 <= lo && lo < hi && hi <= 1.0) {
+                return bad(
+                    "upright_shin_band",
+                    format!("{band:?}"),
+                    "must be [lo, hi] with -1 <= lo < hi <= 1 (cosines of the shins' tilt)",
+                );
+            }
         }
         for (name, g) in [
             ("hip", self.gains.hip),

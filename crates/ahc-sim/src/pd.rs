@@ -81,6 +81,10 @@ pub fn decode_action(
 /// `tilt_band[1]`, and the legs' closeness to the default pose, 1 at an RMS deviation
 /// ([`leg_deviation`]) of `leg_band[0]` or less, 0 at `leg_band[1]` or more. The legs keep a
 /// robot that sits or kneels upright on the ground at the large scale it needs to rise.
+/// With `shin_band`, a third weight: the shins' uprightness ([`shin_uprightness`]) from 0 at
+/// `shin_band[0]` to 1 at `shin_band[1]`. A robot on its feet has its shins near vertical
+/// even in a deep squat; sitting or kneeling puts them near horizontal, whatever the pelvis
+/// and the leg deviation say.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PostureScale {
     /// Scale while down [rad per unit action].
@@ -91,6 +95,8 @@ pub struct PostureScale {
     pub tilt_band: [f64; 2],
     /// Leg deviation band [rad, RMS over the 12 leg joints].
     pub leg_band: [f64; 2],
+    /// Shin uprightness band [cos of the shins' tilt, mean of the two]; `None`: no shin weight.
+    pub shin_band: Option<[f64; 2]>,
 }
 
 impl PostureScale {
@@ -106,8 +112,11 @@ impl PostureScale {
         let Some(up) = self.upright else {
             return self.alpha;
         };
-        let w = band_ramp(-gravity[2], self.tilt_band)
+        let mut w = band_ramp(-gravity[2], self.tilt_band)
             * (1.0 - band_ramp(leg_deviation(q, default_q), self.leg_band));
+        if let Some(band) = self.shin_band {
+            w *= band_ramp(shin_uprightness(q, gravity), band);
+        }
         self.alpha + (up - self.alpha) * w
     }
 }
@@ -124,6 +133,41 @@ pub fn leg_deviation(q: &[f64; NUM_JOINTS], default_q: &[f64; NUM_JOINTS]) -> f6
         }
     }
     (sum / n as f64).sqrt()
+}
+
+/// Uprightness of the shins: the cosine of each shin's tilt from the vertical (knee above
+/// ankle: 1; horizontal: 0), the mean of the left and right, from joint positions `q` (paper
+/// order) and the base-frame gravity direction `gravity`, what the robot's encoders and IMU
+/// give. The chain is the model's: hip pitch, the roll link's pitch offset
+/// ([`crate::robot::THIGH_PITCH_OFFSET`]), hip roll, hip yaw, the knee link's offset back,
+/// knee; the shin along the knee link's -z. The G1 in the default pose: 0.94 (shins tilted
+/// 0.36 rad); in the deepest crouch of the standing starts: about 0.6; sitting with the legs
+/// out or kneeling: near 0 or below.
+pub fn shin_uprightness(q: &[f64; NUM_JOINTS], gravity: &[f64; 3]) -> f64 {
+    use crate::robot::THIGH_PITCH_OFFSET as OFF;
+    let rot_y = |a: f64, v: [f64; 3]| {
+        let (s, c) = a.sin_cos();
+        [c * v[0] + s * v[2], v[1], -s * v[0] + c * v[2]]
+    };
+    let rot_x = |a: f64, v: [f64; 3]| {
+        let (s, c) = a.sin_cos();
+        [v[0], c * v[1] - s * v[2], s * v[1] + c * v[2]]
+    };
+    let rot_z = |a: f64, v: [f64; 3]| {
+        let (s, c) = a.sin_cos();
+        [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
+    };
+    let mut sum = 0.0;
+    // Hip pitch, roll, yaw and knee of each leg, paper order (left 0-3, right 6-9).
+    for first in [0, 6] {
+        let [pitch, roll, yaw, knee] = [q[first], q[first + 1], q[first + 2], q[first + 3]];
+        let shin = rot_y(
+            pitch - OFF,
+            rot_x(roll, rot_z(yaw, rot_y(OFF + knee, [0.0, 0.0, -1.0]))),
+        );
+        sum += shin[0] * gravity[0] + shin[1] * gravity[1] + shin[2] * gravity[2];
+    }
+    0.5 * sum
 }
 
 #[cfg(test)]

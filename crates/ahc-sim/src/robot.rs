@@ -78,6 +78,13 @@ pub const MOTOR_ANKLE: Motor = Motor {
     velocity: 37.0,
 };
 
+/// The pitch [rad] of each hip roll link's frame in its hip pitch link (mjlab's `g1.xml`:
+/// quat (0.996179, 0, -0.0873386, 0), a rotation of -2 asin(0.0873386) about y); the knee
+/// link turns back by the same angle in the hip yaw link. The shin (knee to ankle pitch
+/// joint, 0.30 m) runs along the knee link's -z axis. [`crate::pd::shin_uprightness`] reads
+/// the legs' kinematics from these.
+pub const THIGH_PITCH_OFFSET: f64 = 0.174_910;
+
 /// One actuated joint of the paper's G1.
 #[derive(Clone, Copy, Debug)]
 pub struct JointInfo {

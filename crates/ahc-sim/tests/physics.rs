@@ -239,6 +239,28 @@ fn the_upright_action_scale_shrinks_actions_once_the_pelvis_is_upright() {
     assert!((t_legs[knee] - (d[knee] + 0.4 * 0.625)).abs() < 1e-6);
     let t_kneel = cfg.joint_targets(&q_kneel, &UP, &push);
     assert!((t_kneel[knee] - (d[knee] + 0.4)).abs() < 1e-6);
+    // Sitting upright with the legs out (hip pitches -1.5, knees 0.1: 0.54 rad RMS), under a
+    // leg band that reads it as standing ([0.6, 1.3]): the upright scale, unless the shin band
+    // sees the shins lying flat.
+    let mut q_sit = d;
+    for (hip, k) in [(0, 3), (6, 9)] {
+        (q_sit[hip], q_sit[k]) = (-1.5, 0.1);
+    }
+    let wide = SimConfig {
+        upright_leg_band: [0.6, 1.3],
+        ..cfg.clone()
+    };
+    let t_sit = wide.joint_targets(&q_sit, &UP, &push);
+    assert!((t_sit[knee] - (d[knee] + 0.1)).abs() < 1e-6);
+    let shins = SimConfig {
+        upright_shin_band: Some([0.3, 0.6]),
+        ..wide
+    };
+    shins.validate().unwrap();
+    let t_sit = shins.joint_targets(&q_sit, &UP, &push);
+    assert!((t_sit[knee] - (d[knee] + 0.4)).abs() < 1e-6);
+    let t_up = shins.joint_targets(&d, &UP, &push);
+    assert!((t_up[knee] - (d[knee] + 0.1)).abs() < 1e-6);
     let rejects = |bad: SimConfig, field: &str| {
         let e = bad.validate().unwrap_err().to_string();
         assert!(e.contains(field), "{e}");
@@ -259,11 +281,100 @@ fn the_upright_action_scale_shrinks_actions_once_the_pelvis_is_upright() {
     );
     rejects(
         SimConfig {
+            upright_shin_band: Some([0.6, 1.2]),
+            ..cfg.clone()
+        },
+        "upright_shin_band",
+    );
+    rejects(
+        SimConfig {
             upright_action_scale: Some(0.0),
             ..cfg
         },
         "upright_action_scale",
     );
+}
+
+/// `pd::shin_uprightness` (the posture scale's shin weight, from what the encoders and IMU
+/// give) against MuJoCo's own kinematics: the knee-to-ankle direction of each leg in the world,
+/// over random poses of the legs and random base orientations; and the postures it is for.
+#[test]
+fn shin_uprightness_matches_the_models_kinematics() {
+    use ahc_sim::pd::shin_uprightness;
+    use mujoco_rs::prelude::MjtObjBase;
+    use rand::{Rng, SeedableRng};
+    let cfg = SimConfig::default();
+    let g1 = build_g1(&cfg, Ground::Plane).unwrap();
+    let mut sim = RobotSim::new(&g1, &cfg, [0.0; 3]);
+    let body = |name: &str| {
+        sim.model()
+            .name_to_id(MjtObjBase::mjOBJ_BODY, name)
+            .unwrap_or_else(|| panic!("no body {name}"))
+    };
+    let legs = [
+        (body("left_knee_link"), body("left_ankle_pitch_link")),
+        (body("right_knee_link"), body("right_ankle_pitch_link")),
+    ];
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+    let mut worst: f64 = 0.0;
+    for _ in 0..200 {
+        let mut q = cfg.default_q();
+        for (i, r) in [
+            (0, 2.0),
+            (1, 0.5),
+            (2, 0.8),
+            (3, 1.2),
+            (6, 2.0),
+            (7, 0.5),
+            (8, 0.8),
+            (9, 1.2),
+        ] {
+            q[i] += rng.random_range(-r..r);
+        }
+        q[3] = q[3].max(0.0);
+        q[9] = q[9].max(0.0);
+        let axis: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+        let n = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let quat = quat_from_axis_angle(axis.map(|a| a / n), rng.random_range(-2.0..2.0));
+        sim.reset(&ResetState {
+            base_pos: [0.0, 0.0, 2.0],
+            base_quat: quat,
+            base_vel: [0.0; 6],
+            q,
+            qd: [0.0; NUM_JOINTS],
+        });
+        let xpos = sim.data().xpos();
+        let mut truth = 0.0;
+        for (knee, ankle) in legs {
+            let d: [f64; 3] = std::array::from_fn(|k| xpos[ankle][k] - xpos[knee][k]);
+            let len = d.iter().map(|a| a * a).sum::<f64>().sqrt();
+            truth += 0.5 * (-d[2] / len);
+        }
+        let st = sim.state();
+        let ours = shin_uprightness(&st.q, &st.gravity);
+        worst = worst.max((ours - truth).abs());
+    }
+    assert!(
+        worst < 1e-3,
+        "worst |shin uprightness - MuJoCo's| = {worst}"
+    );
+    // The postures: standing in the default pose; the deep squat of the standing starts;
+    // sitting upright with the legs out in front; kneeling upright.
+    let d = cfg.default_q();
+    let up = [0.0, 0.0, -1.0];
+    let standing = shin_uprightness(&d, &up);
+    assert!(
+        (standing - (0.312f64 - 0.669).cos()).abs() < 0.01,
+        "{standing}"
+    );
+    let mut sit = d;
+    let mut kneel = d;
+    for (hip, knee) in [(0, 3), (6, 9)] {
+        (sit[hip], sit[knee]) = (-1.5, 0.1);
+        (kneel[hip], kneel[knee]) = (0.0, 2.5);
+    }
+    assert!(shin_uprightness(&sit, &up) < 0.2);
+    assert!(shin_uprightness(&kneel, &up) < -0.5);
 }
 
 /// `ActionMode::Offset` (HoST's convention as its code runs it): the target is re-based on the

@@ -8,7 +8,7 @@
 //! the mean final head height, and the mean seconds from first reaching 1 m to the first fall
 //! (to the end without one). Then, of the episodes that end with the head below 1 m, how many
 //! end with the pelvis upright (uprightness >= 0.9: sitting or kneeling), and their mean
-//! uprightness, RMS leg deviation from the default pose and action scale
+//! uprightness, RMS leg deviation from the default pose, shin uprightness and action scale
 //! (`sim.upright_action_scale`); and, at each env's first step with the head at 1 m, the mean
 //! base vertical speed, the pelvis's xy distance from the feet's mean, the base's tilting rate
 //! and the feet on the ground: a jump arrives fast with the feet off, a topple off the feet.
@@ -237,24 +237,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
         let posture = cfg.sim.posture_scale();
-        // Of the episodes down at the end: (uprightness, leg deviation, action scale).
-        let down: Vec<[f64; 3]> = (0..envs)
+        // Of the episodes down at the end: (uprightness, leg deviation, shin uprightness,
+        // action scale).
+        let down: Vec<[f64; 4]> = (0..envs)
             .filter(|&i| head[i] < 1.0)
             .map(|i| env.slots()[i].sim.state())
             .map(|st| {
                 let legs = ahc_sim::pd::leg_deviation(&st.q, &d);
-                [-st.gravity[2], legs, posture.at(&st.q, &d, &st.gravity)]
+                let shins = ahc_sim::pd::shin_uprightness(&st.q, &st.gravity);
+                [
+                    -st.gravity[2],
+                    legs,
+                    shins,
+                    posture.at(&st.q, &d, &st.gravity),
+                ]
             })
             .collect();
         let mean = |k: usize| down.iter().map(|p| p[k]).sum::<f64>() / down.len().max(1) as f64;
         println!(
             "        down at the end: {} of {envs}, {} with the pelvis upright (>= 0.9); mean \
-             uprightness {:.2}, leg deviation {:.2} rad, action scale {:.3}",
+             uprightness {:.2}, leg deviation {:.2} rad, shin uprightness {:.2}, action scale \
+             {:.3}",
             down.len(),
             down.iter().filter(|p| p[0] >= 0.9).count(),
             mean(0),
             mean(1),
-            mean(2)
+            mean(2),
+            mean(3)
         );
     }
     Ok(())

@@ -146,6 +146,7 @@ impl TeacherPolicy {
             (Some(a), Some(b)) => {
                 own.upright_band == env.upright_band
                     && own.upright_leg_band == env.upright_leg_band
+                    && own.upright_shin_band == env.upright_shin_band
                     && ((a / b) - r).abs() < 1e-12
             }
             _ => false,
@@ -154,16 +155,18 @@ impl TeacherPolicy {
             return Err(TrainError::run(
                 &self.run,
                 format!(
-                    "sim.upright_action_scale = {:?} over upright_band {:?} and upright_leg_band \
-                 {:?} here, {:?} over {:?} and {:?} in the env: a posture-dependent action \
-                 scale converts between policies only when both sides share it (up to one \
-                 factor)",
+                    "sim.upright_action_scale = {:?} over upright_band {:?}, upright_leg_band \
+                 {:?} and upright_shin_band {:?} here, {:?} over {:?}, {:?} and {:?} in the env: \
+                 a posture-dependent action scale converts between policies only when both \
+                 sides share it (up to one factor)",
                     own.upright_action_scale,
                     own.upright_band,
                     own.upright_leg_band,
+                    own.upright_shin_band,
                     env.upright_action_scale,
                     env.upright_band,
-                    env.upright_leg_band
+                    env.upright_leg_band,
+                    env.upright_shin_band
                 ),
             ));
         }
