@@ -17,6 +17,8 @@
 //! a depth drawn in [0, 1] toward the deep squat (`recover.standing_start_crouch = 1`);
 //! `clip:LO-HI` starts them at rest in a stand-up clip's pose at a phase drawn in [LO, HI] of
 //! the clip (`recover.clip_start_share = 1`, `clip_start_phase = [LO, HI]`; `clip` alone: 0-1).
+//! `+lift` after START (`fallen+lift`) keeps the training's lift force at its initial value
+//! (each env's force moves only on its resets, which a probe has none of).
 //! BALANCE, a second teacher run, hands each env over to it while the robot stands (pelvis
 //! uprightness >= 0.9 and RMS leg deviation from the default pose <= LEGS rad) and back to
 //! RUN once the uprightness drops below 0.7 or the base below 0.5 m: a two-behaviour switch
@@ -50,6 +52,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|s| s.parse().map_err(|e| format!("FACTORS ({s}): {e}")))
         .collect::<Result<_, String>>()?;
     let start = args.get(3).map_or("fallen", String::as_str);
+    let (start, lift) = match start.strip_suffix("+lift") {
+        Some(s) => (s, true),
+        None => (start, false),
+    };
     let (standing, crouch) = match start {
         "fallen" => (false, 0.0),
         "standing" => (true, 0.0),
@@ -96,7 +102,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     cfg.recover.clip_curriculum.enabled = false;
     cfg.random_initial_episode_length = false;
     cfg.randomization.set_all(false);
-    cfg.recover.force_curriculum.enabled = false;
+    cfg.recover.force_curriculum.enabled &= lift;
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
     let std: Vec<f32> = policy.log_std().iter().map(|v| v.exp()).collect();
     let balance_std: Vec<f32> = match &balance {
@@ -115,7 +121,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     println!(
-        "{} (iteration {}): {envs} envs x {} s from {} starts, no lift, no randomization",
+        "{} (iteration {}): {envs} envs x {} s from {} starts, {}, no randomization",
         run.display(),
         policy.iteration,
         cfg.recover.episode_length,
@@ -124,6 +130,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             (true, true, _) => "crouched".into(),
             (true, false, _) => "standing".into(),
             (false, _, None) => "fallen".into(),
+        },
+        if cfg.recover.force_curriculum.enabled {
+            "the training's initial lift (fixed)"
+        } else {
+            "no lift"
         }
     );
     println!(
