@@ -279,6 +279,13 @@ pub enum ForceRule {
     /// from standing) lowers the env's force by `step`; one that fell from standing raises it
     /// by `step`, up to the initial force; one that never stood leaves it.
     Recovered,
+    /// Help as needed, per env: an episode that stood at some point (the head above 1 m at
+    /// its end, or a fall from standing) lowers the env's force by `step`; one that never
+    /// stood raises it by `step`, up to the initial force. The force settles where about half
+    /// of an env's episodes get up, and goes to 0 once the policy rises alone, whether or not
+    /// it stays up (HoST's rule and `Recovered` wait for a robot that stays up, which a lifted
+    /// robot, light and hopping, seldom does: the force stays at its start).
+    Reached,
 }
 
 /// The deepest crouch of a standing start (`recover.standing_start_crouch` = 1), per leg: hip

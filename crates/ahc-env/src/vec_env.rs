@@ -156,7 +156,7 @@ pub struct VecEnv {
     clip_phase: LevelWindow,
     steps: u64,
     /// The force curriculum's starting force [N] (0 without it): the cap of
-    /// [`ForceRule::Recovered`].
+    /// [`ForceRule::Recovered`] and [`ForceRule::Reached`].
     initial_lift_force: f64,
 }
 
@@ -591,6 +591,23 @@ impl VecEnv {
                     } else {
                         0.0
                     };
+                    let f = &mut self.slots[i].lift_force;
+                    *f = (*f + sign * fc.step).clamp(0.0, max);
+                    move_action_bound(cfg, &mut self.slots[i], sign);
+                }
+            }
+            // Each env on its own episode: one that stood at some point lowers its force by
+            // `step`, one that never stood raises it (up to the initial force).
+            ForceRule::Reached => {
+                let max = self.initial_lift_force;
+                for &i in &judged {
+                    let ep = self.slots[i].finished.as_ref().expect("done");
+                    if ep.shortened {
+                        continue; // cut short by design: says nothing about the help needed
+                    }
+                    let stood = ep.final_head_height > FinishedEpisode::STOOD_HEAD_HEIGHT
+                        || ep.falls_after_standing > 0;
+                    let sign = if stood { -1.0 } else { 1.0 };
                     let f = &mut self.slots[i].lift_force;
                     *f = (*f + sign * fc.step).clamp(0.0, max);
                     move_action_bound(cfg, &mut self.slots[i], sign);

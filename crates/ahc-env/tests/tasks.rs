@@ -452,17 +452,17 @@ fn a_fall_after_standing_ends_the_episode_only_when_asked() {
     assert!(e.contains("recover.fall_base_height"), "{e}");
 }
 
-#[test]
-fn the_recovered_force_rule_follows_each_envs_own_episodes() {
-    // `ForceRule::Recovered`: an env whose episode fell from standing gets `step` more force
-    // (up to the initial force), one that recovered gets `step` less, one that never stood
-    // keeps its force; and the episode statistics count the falls and the recoveries.
+/// Three recovery episodes of 0.1 s (5 steps) under `rule`, from forces set 40 N below the
+/// start and action scales (0.99, 0.26, 0.9): env 0 up, down, up again (one fall, head up at
+/// the end); env 1 held up throughout (recovered); env 2 left lying (never stood). Returns the
+/// env after the time-out and the initial force [N].
+fn three_force_episodes(rule: ahc_env::config::ForceRule) -> (VecEnv, f64) {
     let mut cfg = EnvConfig::recover();
     cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
     cfg.recover.unactuated = 0.0;
     cfg.recover.episode_length = 0.1;
     cfg.recover.force_curriculum.enabled = true;
-    cfg.recover.force_curriculum.rule = ahc_env::config::ForceRule::Recovered;
+    cfg.recover.force_curriculum.rule = rule;
     // HoST's action bound moves with the force: 0.02 per change, within [0.25, 1].
     cfg.sim.action_scale = 1.0;
     cfg.recover.force_curriculum.action_scale_step = 0.02;
@@ -485,8 +485,6 @@ fn the_recovered_force_rule_follows_each_envs_own_episodes() {
     let standing = ResetState::standing([0.0, 0.0, 0.0], 0.76, q);
     let mut lying = ResetState::standing([0.0, 0.0, 0.0], 0.3, q);
     lying.base_quat = [0.7071068, 0.0, -0.7071068, 0.0];
-    // 0.1 s = 5 steps. Env 0: up, down, up again (one fall, head up at the end); env 1: held
-    // up throughout (recovered); env 2: left lying (never stood).
     for k in 0..5 {
         match k {
             0 | 2 | 4 => env.place(0, &standing).unwrap(),
@@ -497,6 +495,15 @@ fn the_recovered_force_rule_follows_each_envs_own_episodes() {
         env.step(&[0.0; 60]).unwrap();
     }
     assert!(env.truncated.iter().all(|t| *t), "time-out after 5 steps");
+    (env, f0)
+}
+
+#[test]
+fn the_recovered_force_rule_follows_each_envs_own_episodes() {
+    // `ForceRule::Recovered`: an env whose episode fell from standing gets `step` more force
+    // (up to the initial force), one that recovered gets `step` less, one that never stood
+    // keeps its force; and the episode statistics count the falls and the recoveries.
+    let (mut env, f0) = three_force_episodes(ahc_env::config::ForceRule::Recovered);
     let forces = env.curriculum_state().lift_forces;
     assert!(
         (forces[0] - (f0 - 20.0)).abs() < 1e-9,
@@ -528,6 +535,25 @@ fn the_recovered_force_rule_follows_each_envs_own_episodes() {
     assert!(
         (st.stood_share - 2.0 / 3.0).abs() < 1e-12,
         "env 0 stood at the end too"
+    );
+}
+
+#[test]
+fn the_reached_force_rule_helps_as_needed() {
+    // `ForceRule::Reached`: an env whose episode stood at some point gets `step` less force,
+    // fall or not; one that never stood gets `step` more, up to the initial force.
+    let (env, f0) = three_force_episodes(ahc_env::config::ForceRule::Reached);
+    let forces = env.curriculum_state().lift_forces;
+    let want = [f0 - 60.0, f0 - 60.0, f0 - 20.0];
+    assert!(
+        forces.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-9),
+        "stood: -20 N, stood: -20 N, never stood: +20 N; {forces:?} vs {want:?}"
+    );
+    let scales = env.action_scales();
+    let want = [0.97, 0.25, 0.92]; // the bound with the force; floored at the min
+    assert!(
+        scales.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+        "{scales:?}"
     );
 }
 
