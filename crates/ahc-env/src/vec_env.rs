@@ -577,37 +577,28 @@ impl VecEnv {
                     }
                 }
             }
-            // Each env on its own episode, by the evaluation's rule: a recovery lowers its
-            // force by `step`, a fall from standing raises it again (up to the initial force).
-            ForceRule::Recovered => {
+            // Each env on its own episode. `Recovered`, by the evaluation's rule: a recovery
+            // lowers its force by `step`, a fall from standing raises it again, one that never
+            // stood keeps it. `Reached`: standing at some point lowers it, never standing
+            // raises it. Both up to the initial force.
+            ForceRule::Recovered | ForceRule::Reached => {
                 let max = self.initial_lift_force;
                 for &i in &judged {
                     let ep = self.slots[i].finished.as_ref().expect("done");
                     // -1: less help, +1: more, 0: kept (`f64::signum` of 0 is 1).
-                    let sign = if ep.recovered() {
-                        -1.0
-                    } else if ep.falls_after_standing > 0 {
-                        1.0
-                    } else {
-                        0.0
+                    let sign = match fc.rule {
+                        ForceRule::Recovered if ep.recovered() => -1.0,
+                        ForceRule::Recovered if ep.falls_after_standing > 0 => 1.0,
+                        ForceRule::Recovered => 0.0,
+                        // Cut short by design: says nothing about the help needed.
+                        _ if ep.shortened => 0.0,
+                        _ if ep.final_head_height > FinishedEpisode::STOOD_HEAD_HEIGHT
+                            || ep.falls_after_standing > 0 =>
+                        {
+                            -1.0
+                        }
+                        _ => 1.0,
                     };
-                    let f = &mut self.slots[i].lift_force;
-                    *f = (*f + sign * fc.step).clamp(0.0, max);
-                    move_action_bound(cfg, &mut self.slots[i], sign);
-                }
-            }
-            // Each env on its own episode: one that stood at some point lowers its force by
-            // `step`, one that never stood raises it (up to the initial force).
-            ForceRule::Reached => {
-                let max = self.initial_lift_force;
-                for &i in &judged {
-                    let ep = self.slots[i].finished.as_ref().expect("done");
-                    if ep.shortened {
-                        continue; // cut short by design: says nothing about the help needed
-                    }
-                    let stood = ep.final_head_height > FinishedEpisode::STOOD_HEAD_HEIGHT
-                        || ep.falls_after_standing > 0;
-                    let sign = if stood { -1.0 } else { 1.0 };
                     let f = &mut self.slots[i].lift_force;
                     *f = (*f + sign * fc.step).clamp(0.0, max);
                     move_action_bound(cfg, &mut self.slots[i], sign);
