@@ -1,6 +1,7 @@
 //! How a recovery teacher does alone: its own env config with no lift force, no randomization
 //! and full 10 s episodes from the fallen start, the actions drawn around the mean with the
-//! policy's standard deviation times each factor given (0 = the deterministic policy). Prints
+//! policy's standard deviation times each factor given (0 = the deterministic policy; `zero`:
+//! the zero action, the PD on the posture schedule's targets alone, no policy). Prints
 //! per factor: the share of episodes whose head stood above 1 m at the end, the share whose
 //! head ever reached 1 m, the share that fell (base below 0.5 m) after reaching it, the mean
 //! number of such falls per episode (the rule re-arms when the head is up again), the share
@@ -10,8 +11,10 @@
 //! end with the pelvis upright (uprightness >= 0.9: sitting or kneeling), and their mean
 //! uprightness, RMS leg deviation from the default pose, shin uprightness and action scale
 //! (`sim.upright_action_scale`); and, at each env's first step with the head at 1 m, the mean
-//! base vertical speed, the pelvis's xy distance from the feet's mean, the base's tilting rate
-//! and the feet on the ground: a jump arrives fast with the feet off, a topple off the feet.
+//! base vertical speed, the pelvis's xy distance from the feet's mean, the base's tilting rate,
+//! the feet on the ground, the legs' deviation from the default pose and the action scale: a
+//! jump arrives fast with the feet off, a topple off the feet; and the mean over the envs of
+//! each episode's peak base vertical speed.
 //! START `standing` starts every episode standing in the default pose instead
 //! (`recover.standing_start_share = 1`): the balance alone; `crouch` starts them crouched by
 //! a depth drawn in [0, 1] toward the deep squat (`recover.standing_start_crouch = 1`);
@@ -45,11 +48,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .get(1)
         .map_or(Ok(64), |s| s.parse())
         .map_err(|e| format!("ENVS: {e}"))?;
-    let factors: Vec<f32> = args
+    // `zero` (None): the zero action, the PD holding the posture schedule's base alone.
+    let factors: Vec<Option<f32>> = args
         .get(2)
         .map_or("0,0.5,1", String::as_str)
         .split(',')
-        .map(|s| s.parse().map_err(|e| format!("FACTORS ({s}): {e}")))
+        .map(|s| match s {
+            "zero" => Ok(None),
+            _ => s
+                .parse()
+                .map(Some)
+                .map_err(|e| format!("FACTORS ({s}): {e}")),
+        })
         .collect::<Result<_, String>>()?;
     let start = args.get(3).map_or("fallen", String::as_str);
     let (start, lift) = match start.strip_suffix("+lift") {
@@ -153,12 +163,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (mut balancing, mut handovers) = (vec![false; envs], 0usize);
         // At each env's first step with the head at 1 m: (base vertical speed [m/s], pelvis to
         // the feet's mean xy [m], |base angular velocity xy| [rad/s], feet on the ground).
-        let mut arrival: Vec<[f64; 4]> = Vec::new();
+        // Then the leg deviation [rad] and the action scale [rad per unit action] there, and
+        // per env the peak base vertical speed [m/s] over the episode.
+        let mut arrival: Vec<[f64; 6]> = Vec::new();
+        let mut peak_rise = vec![f64::NEG_INFINITY; envs];
         let d = cfg.sim.default_q();
+        let posture = cfg.sim.posture_scale();
         let a_dim = std.len();
         for _ in 0..steps - 1 {
             write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
-            let mut a = policy.mean(&rows);
+            let mut a = match f {
+                Some(_) => policy.mean(&rows),
+                None => vec![0.0; envs * a_dim],
+            };
             if let Some(b) = &balance {
                 let base = env.base_heights();
                 for (i, on) in balancing.iter_mut().enumerate() {
@@ -185,13 +202,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 } else {
                     &std
                 };
-                *v += f * s[k % a_dim] * z;
+                *v += f.unwrap_or(0.0) * s[k % a_dim] * z;
             }
             env.step(&a)?;
             let (base, head) = (env.base_heights(), env.head_heights());
             for i in 0..envs {
+                let st = env.slots()[i].sim.state();
+                peak_rise[i] = peak_rise[i].max(st.base_lin_vel_world[2]);
                 if !reached[i] && head[i] >= 1.0 {
-                    let st = env.slots()[i].sim.state();
                     let feet: [f64; 2] =
                         std::array::from_fn(|k| 0.5 * (st.feet_pos[0][k] + st.feet_pos[1][k]));
                     let offset = (st.base_pos[0] - feet[0]).hypot(st.base_pos[1] - feet[1]);
@@ -201,6 +219,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         offset,
                         st.base_ang_vel[0].hypot(st.base_ang_vel[1]),
                         on_ground as f64,
+                        ahc_sim::pd::leg_deviation(&st.q, &d),
+                        posture.at(&st.q, &d, &st.gravity),
                     ]);
                 }
                 reached[i] |= head[i] >= 1.0;
@@ -219,8 +239,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let head = env.head_heights();
         let share = |c: usize| c as f64 / envs as f64;
         let success = (0..envs).filter(|&i| head[i] >= 1.0 && !fell[i]).count();
+        let label = f.map_or("zero".to_string(), |f| format!("{f:.2}"));
         println!(
-            "{f:>7.2} {:>10.3} {:>10.3} {:>11.3} {:>6.2} {:>8.3} {:>11.3} {:>6.2}",
+            "{label:>7} {:>10.3} {:>10.3} {:>11.3} {:>6.2} {:>8.3} {:>11.3} {:>6.2}",
             share(head.iter().filter(|h| **h >= 1.0).count()),
             share(reached.iter().filter(|r| **r).count()),
             share(fell.iter().filter(|r| **r).count()),
@@ -233,21 +254,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let m = |k: usize| arrival.iter().map(|a| a[k]).sum::<f64>() / arrival.len() as f64;
             println!(
                 "        on first reaching 1 m ({} envs): base rising at {:.2} m/s, pelvis {:.2} m \
-                 from the feet's mean (xy), tilting at {:.2} rad/s, {:.2} feet on the ground",
+                 from the feet's mean (xy), tilting at {:.2} rad/s, {:.2} feet on the ground; \
+                 legs {:.2} rad from the default pose, action scale {:.3}",
                 arrival.len(),
                 m(0),
                 m(1),
                 m(2),
-                m(3)
+                m(3),
+                m(4),
+                m(5)
             );
         }
+        println!(
+            "        peak base rising speed over the episode: {:.2} m/s (mean of the envs)",
+            peak_rise.iter().sum::<f64>() / envs as f64
+        );
         if balance.is_some() {
             println!(
                 "        balance teacher: {handovers} handovers, driving {} of {envs} at the end",
                 balancing.iter().filter(|b| **b).count()
             );
         }
-        let posture = cfg.sim.posture_scale();
         // Of the episodes down at the end: (uprightness, leg deviation, shin uprightness,
         // action scale).
         let down: Vec<[f64; 4]> = (0..envs)
