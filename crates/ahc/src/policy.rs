@@ -24,9 +24,17 @@ pub struct TeacherEval {
 }
 
 impl TeacherEval {
-    /// The simulator settings the teacher was trained with (its action convention).
-    pub fn sim(&self) -> &ahc_sim::SimConfig {
-        &self.teacher.cfg.env.sim
+    /// The simulator settings to run the teacher in, given the evaluation's `eval`: `eval`
+    /// where the teacher's actions convert to its units (the same joint targets up to one
+    /// factor, [`TeacherPolicy::scale_ratio`]); else the teacher's own, PD gains and all:
+    /// actions relative to the current joint positions, or a posture-dependent action scale
+    /// the evaluation does not share, decode only in the teacher's own convention.
+    pub fn sim_for(&self, eval: &ahc_sim::SimConfig) -> ahc_sim::SimConfig {
+        if self.teacher.scale_ratio(eval).is_ok() {
+            eval.clone()
+        } else {
+            self.teacher.cfg.env.sim.clone()
+        }
     }
 }
 

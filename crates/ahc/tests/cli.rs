@@ -317,3 +317,50 @@ fn motion_library_is_generated_checked_and_plotted() {
         "{err}"
     );
 }
+
+/// A teacher with a posture-dependent action scale (`policies/recover-shin-probe`) has no
+/// factor into the evaluation's action units: `ahc play` and `ahc eval` run it in its own
+/// simulator settings instead of refusing it.
+#[test]
+fn a_posture_scheduled_teacher_plays_and_evaluates_in_its_own_convention() {
+    let policy = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../policies/recover-shin-probe"
+    );
+    let dir = scratch("own-sim");
+    let png = dir.join("accel.png");
+    let (ok, out, err) = ahc(&[
+        "play",
+        "--policy",
+        policy,
+        "--accel",
+        png.to_str().unwrap(),
+        "--seconds",
+        "1",
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("trial:"), "{out}");
+    assert!(png.is_file(), "{} not written", png.display());
+    let (ok, out, err) = ahc(&[
+        "eval",
+        "--policy",
+        policy,
+        "--envs",
+        "4",
+        "--randomization",
+        "off",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    // The report's config holds the sim the trials ran in: the teacher's schedule.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("eval.json")).unwrap()).unwrap();
+    let sim = &json[0]["config"]["sim"];
+    assert_eq!(sim["upright_action_scale"], 0.075, "{out}\n{sim}");
+    assert_eq!(
+        sim["upright_shin_band"],
+        serde_json::json!([0.35, 0.6]),
+        "{sim}"
+    );
+}

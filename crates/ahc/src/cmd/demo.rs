@@ -46,10 +46,10 @@ fn video_on_plane(
     video: &Path,
     randomization: super::eval::RandomizationArg,
 ) -> Result<(ahc_terrain::EvalTask, super::play::Played)> {
-    let (mut policy, own) = super::play::load_player(run)?;
-    let task = task.unwrap_or(own);
+    let mut player = super::play::load_player(run)?;
+    let task = task.unwrap_or(player.task);
     let played = super::play::play(
-        policy.as_mut(),
+        player.policy.as_mut(),
         &super::play::PlayOptions {
             task,
             kind: ahc_terrain::TerrainKind::Flat,
@@ -61,6 +61,7 @@ fn video_on_plane(
             size: (320, 240),
             fps: 25.0,
             randomization,
+            sim: &player.sim,
         },
     )?;
     Ok((task, played))

@@ -58,21 +58,14 @@ pub fn evaluate(run: &std::path::Path, cfg: &EvalConfig) -> Result<EvalReport> {
     eprintln!("evaluating {}", run.display());
     let r = match load(run)? {
         Loaded::Teacher(mut t, task) => {
-            // A teacher that acts relative to the current joint positions cannot be converted
-            // to the evaluation's actions: it runs in its own (PD gains and all).
-            let own;
-            let cfg = if t.sim().action_mode == ahc_sim::ActionMode::Default {
-                cfg
-            } else {
-                own = EvalConfig {
-                    sim: t.sim().clone(),
-                    ..cfg.clone()
-                };
-                &own
+            // A teacher whose actions do not convert to the evaluation's runs in its own sim.
+            let cfg = EvalConfig {
+                sim: t.sim_for(&cfg.sim),
+                ..cfg.clone()
             };
             match task {
-                ahc_env::TaskKind::Walk => run_locomotion(cfg, &mut t),
-                ahc_env::TaskKind::Recover => run_recovery(cfg, &mut t),
+                ahc_env::TaskKind::Walk => run_locomotion(&cfg, &mut t),
+                ahc_env::TaskKind::Recover => run_recovery(&cfg, &mut t),
             }
         }
         Loaded::Student(mut s) => run_table(cfg, &mut s),

@@ -109,6 +109,8 @@ pub struct PlayOptions<'a> {
     pub fps: f64,
     /// The trial's domain randomization (the paper's table, or off).
     pub randomization: super::eval::RandomizationArg,
+    /// The simulator settings the policy acts in ([`Player::sim`]).
+    pub sim: &'a ahc_sim::SimConfig,
 }
 
 /// The four joints of the paper's figure, paper order indices (ahc_sim::robot::JOINTS).
@@ -302,6 +304,7 @@ pub fn play(policy: &mut dyn EvalPolicy, o: &PlayOptions) -> Result<Played> {
         threads: 1,
         seed: o.seed,
         randomization: o.randomization.config(),
+        sim: o.sim.clone(),
         ..EvalConfig::default()
     };
     let mut run =
@@ -460,12 +463,33 @@ pub fn write_accel(played: &Played, title: &str, png: &Path) -> Result<PathBuf> 
     Ok(csv_path)
 }
 
-/// The policy of `run` and the task it plays by default.
-pub fn load_player(run: &Path) -> Result<(Box<dyn EvalPolicy>, EvalTask)> {
+/// A run's policy as a player.
+pub struct Player {
+    pub policy: Box<dyn EvalPolicy>,
+    /// The task it plays by default (its own; recovery for a student).
+    pub task: EvalTask,
+    /// The simulator settings it plays in: the evaluation's, or a teacher's own where its
+    /// actions do not convert ([`crate::policy::TeacherEval::sim_for`]).
+    pub sim: ahc_sim::SimConfig,
+}
+
+/// The policy of `run` as a [`Player`].
+pub fn load_player(run: &Path) -> Result<Player> {
+    let eval = EvalConfig::default().sim;
     Ok(match load(run)? {
-        Loaded::Teacher(t, ahc_env::TaskKind::Walk) => (Box::new(t), EvalTask::Locomotion),
-        Loaded::Teacher(t, ahc_env::TaskKind::Recover) => (Box::new(t), EvalTask::Recovery),
-        Loaded::Student(s) => (Box::new(s), EvalTask::Recovery),
+        Loaded::Teacher(t, kind) => Player {
+            sim: t.sim_for(&eval),
+            task: match kind {
+                ahc_env::TaskKind::Walk => EvalTask::Locomotion,
+                ahc_env::TaskKind::Recover => EvalTask::Recovery,
+            },
+            policy: Box::new(t),
+        },
+        Loaded::Student(s) => Player {
+            policy: Box::new(s),
+            task: EvalTask::Recovery,
+            sim: eval,
+        },
     })
 }
 
@@ -475,11 +499,11 @@ pub fn run(a: Args) -> Result<()> {
             "nothing to do: give --view, --video FILE and/or --accel FILE.png"
         ));
     }
-    let (mut policy, default_task) = load_player(&a.policy)?;
+    let mut player = load_player(&a.policy)?;
     let task = match a.task {
         Some(TaskArg::Locomotion) => EvalTask::Locomotion,
         Some(TaskArg::Recovery) => EvalTask::Recovery,
-        None => default_task,
+        None => player.task,
     };
     let kind: TerrainKind = a.terrain.into();
     eprintln!(
@@ -488,7 +512,7 @@ pub fn run(a: Args) -> Result<()> {
         a.seconds
     );
     let played = play(
-        policy.as_mut(),
+        player.policy.as_mut(),
         &PlayOptions {
             task,
             kind,
@@ -500,6 +524,7 @@ pub fn run(a: Args) -> Result<()> {
             hold: a.hold,
             size: (a.width, a.height),
             fps: a.fps,
+            sim: &player.sim,
         },
     )?;
     println!("trial: {} after {:.2} s", played.outcome, played.seconds);

@@ -37,10 +37,11 @@ pub fn write_report(
     let w = ahc_report::run_report::write(run, out)?;
     let mut files = w.charts.clone();
     if rollout && run.join("checkpoints").is_dir() {
-        let (mut policy, task) = super::play::load_player(run)?;
+        let mut player = super::play::load_player(run)?;
+        let task = player.task;
         if task == EvalTask::Recovery {
             let played = super::play::play(
-                policy.as_mut(),
+                player.policy.as_mut(),
                 &super::play::PlayOptions {
                     task,
                     kind: TerrainKind::Flat,
@@ -52,6 +53,7 @@ pub fn write_report(
                     size: (0, 0),
                     fps: 0.0,
                     randomization: super::eval::RandomizationArg::Table,
+                    sim: &player.sim,
                 },
             )?;
             let png = out.join("joint_acceleration.png");
