@@ -302,6 +302,11 @@ fn whole_clip() -> [f64; 2] {
     [0.0, 1.0]
 }
 
+/// Sitting and kneeling heads (0.5 m) up to the last moments before standing (0.95 m).
+fn replay_head_band() -> [f64; 2] {
+    [0.5, 0.95]
+}
+
 /// A reverse curriculum of the clip starts (a project addition, neither HoST nor the paper has
 /// it): they begin near the top of the way up and reach further down as the policy succeeds
 /// from them. A level in [0, 1] sets the phases drawn to the top `level` of
@@ -383,6 +388,20 @@ pub struct RecoverConfig {
     /// The clip starts' reverse curriculum over `clip_start_phase` (off by default).
     #[serde(default)]
     pub clip_curriculum: ClipCurriculum,
+    /// Share of training episodes that start from a state the same env recorded in its own
+    /// last fallen-start episode that had one: a moment, drawn uniformly over that episode's
+    /// actuated steps with the head in `replay_start_head_band`, with its velocities (0 by
+    /// default; neither HoST nor the paper has them). Starts where the policy's own way up
+    /// passes (sitting, kneeling), not where a kinematic clip does. Actuated from the first
+    /// step, without the upward force, left out of the curricula and the recovery statistics
+    /// like the clip starts (`episode/replay_start_recovered_share`); an env with no state
+    /// recorded yet starts fallen. Never used by the evaluation scene; with the standing and
+    /// clip shares at most 1.
+    #[serde(default)]
+    pub replay_start_share: f64,
+    /// Head heights above the ground [m] of the moments the replay starts record ([lo, hi]).
+    #[serde(default = "replay_head_band")]
+    pub replay_start_head_band: [f64; 2],
     /// Termination: any joint faster than this [rad/s] (HoST: 300).
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
@@ -422,6 +441,8 @@ impl Default for RecoverConfig {
             clip_start_share: 0.0,
             clip_start_phase: whole_clip(),
             clip_curriculum: ClipCurriculum::default(),
+            replay_start_share: 0.0,
+            replay_start_head_band: replay_head_band(),
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
             terminate_fall_after_standing: false,
@@ -652,6 +673,24 @@ impl EnvConfig {
                 "recover.clip_start_share",
                 r.clip_start_share,
                 "must be in [0, 1] with recover.standing_start_share at most 1 in all",
+            ));
+        }
+        if !((0.0..=1.0).contains(&r.replay_start_share)
+            && r.replay_start_share + r.clip_start_share + r.standing_start_share <= 1.0)
+        {
+            return Err(EnvError::config(
+                "recover.replay_start_share",
+                r.replay_start_share,
+                "must be in [0, 1] with recover.standing_start_share and clip_start_share at \
+                 most 1 in all",
+            ));
+        }
+        let [lo, hi] = r.replay_start_head_band;
+        if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo < hi) {
+            return Err(EnvError::config(
+                "recover.replay_start_head_band",
+                format!("{:?}", r.replay_start_head_band),
+                "must be [lo, hi] m with 0 <= lo < hi",
             ));
         }
         let [lo, hi] = r.clip_start_phase;

@@ -37,6 +37,8 @@ pub enum Start {
     Standing,
     /// At rest in a stand-up clip's pose (`recover.clip_start_share`).
     Clip,
+    /// In a state of the env's own last fallen-start episode (`recover.replay_start_share`).
+    Replay,
 }
 
 /// Why an episode ended.
@@ -231,7 +233,13 @@ pub struct SlotSnapshot {
     #[serde(default)]
     clip_start: bool,
     #[serde(default)]
+    replay_start: bool,
+    #[serde(default)]
     first_fall_step: Option<usize>,
+    #[serde(default)]
+    replay: Option<ResetState>,
+    #[serde(default)]
+    replay_seen: usize,
 }
 
 pub struct Slot {
@@ -285,6 +293,12 @@ pub struct Slot {
     start: Start,
     /// Recover: the step of this episode's first fall from standing.
     first_fall_step: Option<usize>,
+    /// Recover: the state replay starts begin from (`recover.replay_start_share`), base
+    /// position relative to `origin`; recorded in fallen-start episodes.
+    replay: Option<ResetState>,
+    /// Recover: this episode's steps so far that could have been recorded (the reservoir's
+    /// count: the k-th replaces `replay` with probability 1/k).
+    replay_seen: usize,
 }
 
 impl Slot {
@@ -332,6 +346,8 @@ impl Slot {
             falls_after_standing: 0,
             start: Start::Fallen,
             first_fall_step: None,
+            replay: None,
+            replay_seen: 0,
             halted: false,
         };
         slot.reset(sh, Levels::start(&sh.cfg));
@@ -350,20 +366,56 @@ impl Slot {
     /// starts keep their random sequence (and runs with standing starts only keep theirs).
     fn draw_start(&mut self, sh: &Shared) -> Start {
         let r = &sh.cfg.recover;
-        let (standing, clip) = (r.standing_start_share, r.clip_start_share);
-        self.start = if (standing > 0.0 || clip > 0.0) && Self::eval_scene(sh).is_none() {
-            let u = self.rng.random::<f64>();
-            if u < standing {
-                Start::Standing
-            } else if u < standing + clip {
-                Start::Clip
+        let (standing, clip, replay) = (
+            r.standing_start_share,
+            r.clip_start_share,
+            r.replay_start_share,
+        );
+        self.start =
+            if (standing > 0.0 || clip > 0.0 || replay > 0.0) && Self::eval_scene(sh).is_none() {
+                let u = self.rng.random::<f64>();
+                if u < standing {
+                    Start::Standing
+                } else if u < standing + clip {
+                    Start::Clip
+                } else if u < standing + clip + replay && self.replay.is_some() {
+                    Start::Replay
+                } else {
+                    Start::Fallen
+                }
             } else {
                 Start::Fallen
-            }
-        } else {
-            Start::Fallen
-        };
+            };
         self.start
+    }
+
+    /// Recover: offers this step's state to the replay starts' reservoir (fallen starts only,
+    /// once actuated, with the head in `recover.replay_start_head_band`). Draws from the
+    /// env's stream only then, so runs without replay starts keep their random sequence.
+    fn record_replay(&mut self, sh: &Shared, head_height: f64) {
+        let r = &sh.cfg.recover;
+        let [lo, hi] = r.replay_start_head_band;
+        if r.replay_start_share <= 0.0
+            || self.start != Start::Fallen
+            || self.steps <= self.unactuated_steps
+            || !(lo..=hi).contains(&head_height)
+        {
+            return;
+        }
+        self.replay_seen += 1;
+        if self.rng.random::<f64>() * self.replay_seen as f64 >= 1.0 {
+            return;
+        }
+        let st = self.sim.state();
+        let w = st.base_lin_vel_world;
+        let a = st.base_ang_vel;
+        self.replay = Some(ResetState {
+            base_pos: std::array::from_fn(|k| st.base_pos[k] - self.origin[k]),
+            base_quat: st.base_quat,
+            base_vel: [w[0], w[1], w[2], a[0], a[1], a[2]],
+            q: st.q,
+            qd: st.qd,
+        });
     }
 
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
@@ -480,7 +532,13 @@ impl Slot {
             TaskKind::Walk => Start::Standing,
             TaskKind::Recover => self.draw_start(sh),
         };
-        let start = if kind == Start::Clip {
+        let start = if kind == Start::Replay {
+            let mut s = self.replay.clone().expect("drawn only when recorded");
+            for (p, o) in s.base_pos.iter_mut().zip(self.origin) {
+                *p += o;
+            }
+            s
+        } else if kind == Start::Clip {
             self.clip_state(sh, yaw_q, levels.clip_phase)
         } else if kind == Start::Standing {
             let mut s = ResetState::standing(self.origin, cfg.sim.standing_height, q);
@@ -522,6 +580,7 @@ impl Slot {
         self.stood = false;
         self.falls_after_standing = 0;
         self.first_fall_step = None;
+        self.replay_seen = 0;
         self.finished = None;
         self.command_timer = 0.0;
         self.push_timer = 0.0;
@@ -555,6 +614,17 @@ impl Slot {
         } else if !std::ptr::eq(self.sim.model(), &*sh.g1.model) {
             self.sim.set_model(sh.g1.model.clone());
         }
+    }
+
+    /// Recover: where the current episode started.
+    pub fn start(&self) -> Start {
+        self.start
+    }
+
+    /// Recover: the state a replay start would begin from (`recover.replay_start_share`),
+    /// its base position relative to the env's origin; None before one was recorded.
+    pub fn replay_state(&self) -> Option<&ResetState> {
+        self.replay.as_ref()
     }
 
     /// The slot's state to save (a checkpoint of a run that resumes bit for bit).
@@ -592,7 +662,10 @@ impl Slot {
             falls_after_standing: self.falls_after_standing,
             standing_start: self.start == Start::Standing,
             clip_start: self.start == Start::Clip,
+            replay_start: self.start == Start::Replay,
             first_fall_step: self.first_fall_step,
+            replay: self.replay.clone(),
+            replay_seen: self.replay_seen,
         }
     }
 
@@ -664,12 +737,15 @@ impl Slot {
         self.halted = s.halted;
         self.stood = s.stood;
         self.falls_after_standing = s.falls_after_standing;
-        self.start = match (s.standing_start, s.clip_start) {
-            (true, _) => Start::Standing,
-            (false, true) => Start::Clip,
-            (false, false) => Start::Fallen,
+        self.start = match (s.standing_start, s.clip_start, s.replay_start) {
+            (true, _, _) => Start::Standing,
+            (false, true, _) => Start::Clip,
+            (false, false, true) => Start::Replay,
+            (false, false, false) => Start::Fallen,
         };
         self.first_fall_step = s.first_fall_step;
+        self.replay = s.replay;
+        self.replay_seen = s.replay_seen;
         Ok(())
     }
 
@@ -713,6 +789,10 @@ impl Slot {
                 self.first_fall_step.get_or_insert(self.steps);
             }
         }
+        if cfg.task == TaskKind::Recover {
+            self.record_replay(sh, head_height);
+        }
+        let s = self.sim.state();
         let ctx = StepContext {
             s,
             robot: &sh.robot,

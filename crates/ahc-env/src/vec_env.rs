@@ -89,6 +89,11 @@ pub struct EpisodeStats {
     /// Share of `clip_starts` that recovered ([`FinishedEpisode::recovered`]: up at the
     /// time-out, no fall from standing on the way); None when there were none.
     pub clip_start_recovered_share: Option<f64>,
+    /// Recover: episodes that started in a state of the env's own earlier fallen-start episode
+    /// (`recover.replay_start_share`), left out like the clip starts.
+    pub replay_starts: usize,
+    /// Share of `replay_starts` that recovered; None when there were none.
+    pub replay_start_recovered_share: Option<f64>,
 }
 
 /// The curricula's state, saved with a checkpoint so that a resumed run goes on where it
@@ -841,6 +846,8 @@ impl VecEnv {
         let (standing, eps): (Vec<_>, Vec<_>) =
             eps.into_iter().partition(|e| e.start == Start::Standing);
         let (clip, eps): (Vec<_>, Vec<_>) = eps.into_iter().partition(|e| e.start == Start::Clip);
+        let (replay, eps): (Vec<_>, Vec<_>) =
+            eps.into_iter().partition(|e| e.start == Start::Replay);
         let mut st = EpisodeStats {
             count: eps.len(),
             shortened: cut.len(),
@@ -856,6 +863,8 @@ impl VecEnv {
             }),
             clip_starts: clip.len(),
             clip_start_recovered_share: recovered_share(&clip),
+            replay_starts: replay.len(),
+            replay_start_recovered_share: recovered_share(&replay),
             ..EpisodeStats::default()
         };
         if eps.is_empty() {

@@ -70,6 +70,9 @@ fn a_restored_recovery_env_continues_bit_for_bit() {
     cfg.random_initial_episode_length = true;
     cfg.randomization.curriculum.enabled = true;
     cfg.randomization.curriculum.initial_level = 0.5;
+    // Replay starts from the second episode on: the recorded states travel in the snapshot.
+    cfg.recover.replay_start_share = 0.5;
+    cfg.recover.replay_start_head_band = [0.0, 2.0];
     continues_bit_for_bit(cfg, 6, 37, 60);
 }
 

@@ -868,3 +868,100 @@ fn the_lift_fades_over_its_head_band() {
     let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
     assert!(err.contains("head_band"), "{err}");
 }
+
+#[test]
+fn replay_starts_begin_in_a_state_of_the_envs_own_last_fallen_episode() {
+    // `recover.replay_start_share`: a fallen-start episode offers each actuated step with the
+    // head in the band to a one-state reservoir (its velocities included, the base relative
+    // to the env's origin); a replay start begins exactly there, actuated, without the lift,
+    // and is reported apart from the recovery statistics.
+    use ahc_env::slot::Start;
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.episode_length = 0.4; // 20 steps
+    cfg.recover.unactuated = 0.1; // 5 of them limp
+    cfg.recover.replay_start_share = 0.5;
+    cfg.recover.replay_start_head_band = [0.0, 2.0];
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.min_uprightness = -2.0; // lift whatever the posture
+    let n = 8;
+    let mut env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+    let mut rng = stream(3, 0, "test-actions");
+    let (mut recorded, mut replays) = (0, 0);
+    let mut step_in_episode = vec![0usize; n];
+    for _ in 0..100 {
+        let before: Vec<_> = env
+            .slots()
+            .iter()
+            .map(|s| s.replay_state().cloned())
+            .collect();
+        let actions: Vec<f32> = (0..n * 20)
+            .map(|_| rng.random_range(-1.0f32..=1.0))
+            .collect();
+        env.step(&actions).unwrap();
+        for (i, s) in env.slots().iter().enumerate() {
+            step_in_episode[i] += 1;
+            let done = env.terminated[i] || env.truncated[i];
+            let now = s.replay_state().cloned();
+            if done {
+                step_in_episode[i] = 0;
+                if s.start() == Start::Replay {
+                    replays += 1;
+                    // The start state is the recorded one, at the env's origin.
+                    let r = now.as_ref().expect("a replay start has a state");
+                    let st = s.sim.reset_state();
+                    assert_eq!(st.q, r.q);
+                    assert_eq!(st.qd, r.qd);
+                    assert_eq!(st.base_vel, r.base_vel);
+                    for k in 0..3 {
+                        assert!((st.base_pos[k] - (r.base_pos[k] + s.origin[k])).abs() < 1e-12);
+                    }
+                    assert!(r.qd.iter().any(|v| *v != 0.0), "recorded in motion");
+                }
+                continue;
+            }
+            if now != before[i] {
+                // Recorded this step: by a fallen start, once actuated, as the sim is now.
+                recorded += 1;
+                assert_eq!(s.start(), Start::Fallen, "env {i}");
+                assert!(step_in_episode[i] > 5, "env {i}: recorded while limp");
+                let r = now.unwrap();
+                let st = s.sim.state();
+                assert_eq!(r.q, st.q);
+                assert_eq!(r.qd, st.qd);
+                assert_eq!(r.base_quat, st.base_quat);
+                for k in 0..3 {
+                    assert!((r.base_pos[k] + s.origin[k] - st.base_pos[k]).abs() < 1e-12);
+                }
+            }
+            if s.start() == Start::Replay && step_in_episode[i] == 1 {
+                assert!(
+                    s.sim.state().tau.iter().any(|t| *t != 0.0),
+                    "actuated at once"
+                );
+                let lifted = s.sim.data().xfrc_applied().iter().any(|w| w[2] != 0.0);
+                assert!(!lifted, "no lift for replay starts");
+            }
+        }
+    }
+    assert!(recorded > 10, "{recorded} states recorded");
+    assert!(replays > 2, "{replays} replay starts");
+    let st = env.drain_episodes();
+    assert!(st.replay_starts > 0 && st.replay_start_recovered_share.is_some());
+    assert!(
+        st.count > 0,
+        "fallen starts are still the recovery statistics"
+    );
+    // Off by default: nothing is recorded.
+    let mut off = cfg.clone();
+    off.recover.replay_start_share = 0.0;
+    let (env, _) = rollout(off, 4, 60);
+    assert!(env.slots().iter().all(|s| s.replay_state().is_none()));
+    let mut bad = cfg.clone();
+    bad.recover.clip_start_share = 0.6;
+    let err = VecEnv::new(bad, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.replay_start_share"), "{err}");
+    cfg.recover.replay_start_head_band = [0.9, 0.5];
+    let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.replay_start_head_band"), "{err}");
+}

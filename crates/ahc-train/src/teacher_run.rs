@@ -460,6 +460,11 @@ pub fn train_until(
             "episode/clip_start_recovered_share".into(),
             ep.clip_start_recovered_share.unwrap_or(f64::NAN),
         );
+        // Replay starts (`recover.replay_start_share`), kept out as well.
+        row.insert(
+            "episode/replay_start_recovered_share".into(),
+            ep.replay_start_recovered_share.unwrap_or(f64::NAN),
+        );
         // How episodes ended, as shares of those that ended: time-outs (the walk target), and
         // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
         let share = |n: usize| nan(n as f64 / ep.count.max(1) as f64);
