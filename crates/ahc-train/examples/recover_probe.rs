@@ -108,6 +108,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         cfg.recover.clip_start_share = 0.0;
     }
+    // Only the START's kind (a single episode would never reach a replay start anyway).
+    cfg.recover.replay_start_share = 0.0;
     // The START's phases as given, not the training's clip curriculum.
     cfg.recover.clip_curriculum.enabled = false;
     cfg.random_initial_episode_length = false;
