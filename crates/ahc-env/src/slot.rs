@@ -406,16 +406,11 @@ impl Slot {
         if self.rng.random::<f64>() * self.replay_seen as f64 >= 1.0 {
             return;
         }
-        let st = self.sim.state();
-        let w = st.base_lin_vel_world;
-        let a = st.base_ang_vel;
-        self.replay = Some(ResetState {
-            base_pos: std::array::from_fn(|k| st.base_pos[k] - self.origin[k]),
-            base_quat: st.base_quat,
-            base_vel: [w[0], w[1], w[2], a[0], a[1], a[2]],
-            q: st.q,
-            qd: st.qd,
-        });
+        let mut s = ResetState::from_state(self.sim.state());
+        for (p, o) in s.base_pos.iter_mut().zip(self.origin) {
+            *p -= o;
+        }
+        self.replay = Some(s);
     }
 
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip

@@ -100,4 +100,17 @@ impl ResetState {
             qd: [0.0; NUM_JOINTS],
         }
     }
+
+    /// The robot where and as it moves now: a reset to it continues from this state (base
+    /// velocity as [`Self::base_vel`] has it: linear in the world frame, angular in the base's).
+    pub fn from_state(st: &RobotState) -> Self {
+        let (v, w) = (st.base_lin_vel_world, st.base_ang_vel);
+        Self {
+            base_pos: st.base_pos,
+            base_quat: st.base_quat,
+            base_vel: [v[0], v[1], v[2], w[0], w[1], w[2]],
+            q: st.q,
+            qd: st.qd,
+        }
+    }
 }
