@@ -307,6 +307,27 @@ fn replay_head_band() -> [f64; 2] {
     [0.5, 0.95]
 }
 
+/// How many recorded states the `recovered` replay source keeps.
+fn replay_pool_size() -> usize {
+    256
+}
+
+/// Which episodes the replay starts record their states from (`recover.replay_start_source`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum ReplaySource {
+    /// Each env its own last fallen-start episode, whatever became of it.
+    #[default]
+    Own,
+    /// Episodes of any env that recovered (the evaluation's rule), fallen starts and replay
+    /// starts alike: one state of each such episode joins a pool shared by all envs (the
+    /// newest `replay_pool_size`), and a replay start begins in one drawn from it. Starts
+    /// along ways up that worked, a reverse curriculum along the policy's own successes.
+    Recovered,
+}
+
 /// A reverse curriculum of the clip starts (a project addition, neither HoST nor the paper has
 /// it): they begin near the top of the way up and reach further down as the policy succeeds
 /// from them. A level in [0, 1] sets the phases drawn to the top `level` of
@@ -402,6 +423,12 @@ pub struct RecoverConfig {
     /// Head heights above the ground [m] of the moments the replay starts record ([lo, hi]).
     #[serde(default = "replay_head_band")]
     pub replay_start_head_band: [f64; 2],
+    /// Which episodes the replay starts record from (`own` by default: see [`ReplaySource`]).
+    #[serde(default)]
+    pub replay_start_source: ReplaySource,
+    /// States the `recovered` source keeps, the newest first to stay (256 by default).
+    #[serde(default = "replay_pool_size")]
+    pub replay_pool_size: usize,
     /// Termination: any joint faster than this [rad/s] (HoST: 300).
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
@@ -443,6 +470,8 @@ impl Default for RecoverConfig {
             clip_curriculum: ClipCurriculum::default(),
             replay_start_share: 0.0,
             replay_start_head_band: replay_head_band(),
+            replay_start_source: ReplaySource::Own,
+            replay_pool_size: replay_pool_size(),
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
             terminate_fall_after_standing: false,
@@ -683,6 +712,13 @@ impl EnvConfig {
                 r.replay_start_share,
                 "must be in [0, 1] with recover.standing_start_share and clip_start_share at \
                  most 1 in all",
+            ));
+        }
+        if r.replay_pool_size == 0 {
+            return Err(EnvError::config(
+                "recover.replay_pool_size",
+                r.replay_pool_size,
+                "must be at least 1",
             ));
         }
         let [lo, hi] = r.replay_start_head_band;

@@ -12,7 +12,7 @@ use rand::Rng;
 
 use ahc_motion::MotionClip;
 
-use crate::config::{CROUCH_POSE, EnvConfig, SceneKind, TaskKind};
+use crate::config::{CROUCH_POSE, EnvConfig, ReplaySource, SceneKind, TaskKind};
 use crate::context::{FeetState, RobotInfo, StepContext};
 use crate::eval_scene::EvalSceneConfig;
 use crate::history::History;
@@ -37,7 +37,8 @@ pub enum Start {
     Standing,
     /// At rest in a stand-up clip's pose (`recover.clip_start_share`).
     Clip,
-    /// In a state of the env's own last fallen-start episode (`recover.replay_start_share`).
+    /// In a recorded state of an earlier episode (`recover.replay_start_share`,
+    /// `replay_start_source`).
     Replay,
 }
 
@@ -240,6 +241,8 @@ pub struct SlotSnapshot {
     replay: Option<ResetState>,
     #[serde(default)]
     replay_seen: usize,
+    #[serde(default)]
+    replay_candidate: Option<ResetState>,
 }
 
 pub struct Slot {
@@ -294,11 +297,16 @@ pub struct Slot {
     /// Recover: the step of this episode's first fall from standing.
     first_fall_step: Option<usize>,
     /// Recover: the state replay starts begin from (`recover.replay_start_share`), base
-    /// position relative to `origin`; recorded in fallen-start episodes.
+    /// position relative to `origin`: recorded in this env's fallen-start episodes (source
+    /// `own`), or drawn from the VecEnv's pool of recovered episodes' states before a reset
+    /// (source `recovered`).
     replay: Option<ResetState>,
     /// Recover: this episode's steps so far that could have been recorded (the reservoir's
-    /// count: the k-th replaces `replay` with probability 1/k).
+    /// count: the k-th replaces the pick with probability 1/k).
     replay_seen: usize,
+    /// Recover, source `recovered`: this episode's reservoir pick, offered to the pool when
+    /// the episode recovers ([`Self::take_replay_candidate`]).
+    replay_candidate: Option<ResetState>,
 }
 
 impl Slot {
@@ -348,6 +356,7 @@ impl Slot {
             first_fall_step: None,
             replay: None,
             replay_seen: 0,
+            replay_candidate: None,
             halted: false,
         };
         slot.reset(sh, Levels::start(&sh.cfg));
@@ -390,13 +399,16 @@ impl Slot {
     }
 
     /// Recover: offers this step's state to the replay starts' reservoir (fallen starts only,
-    /// once actuated, with the head in `recover.replay_start_head_band`). Draws from the
-    /// env's stream only then, so runs without replay starts keep their random sequence.
+    /// and replay starts with the source `recovered`; once actuated, with the head in
+    /// `recover.replay_start_head_band`). Draws from the env's stream only then, so runs
+    /// without replay starts keep their random sequence.
     fn record_replay(&mut self, sh: &Shared, head_height: f64) {
         let r = &sh.cfg.recover;
         let [lo, hi] = r.replay_start_head_band;
+        let pooled = r.replay_start_source == ReplaySource::Recovered;
+        let recording = self.start == Start::Fallen || (pooled && self.start == Start::Replay);
         if r.replay_start_share <= 0.0
-            || self.start != Start::Fallen
+            || !recording
             || self.steps <= self.unactuated_steps
             || !(lo..=hi).contains(&head_height)
         {
@@ -410,7 +422,25 @@ impl Slot {
         for (p, o) in s.base_pos.iter_mut().zip(self.origin) {
             *p -= o;
         }
-        self.replay = Some(s);
+        if pooled {
+            self.replay_candidate = Some(s);
+        } else {
+            self.replay = Some(s);
+        }
+    }
+
+    /// Recover, source `recovered`: this finished episode's recorded state (base relative
+    /// to the origin), taken once; None when it recorded none.
+    pub(crate) fn take_replay_candidate(&mut self) -> Option<ResetState> {
+        self.replay_candidate.take()
+    }
+
+    /// Recover, source `recovered`: before a reset, the state the next replay start would
+    /// begin in, drawn uniformly from `pool` with the env's stream (no draw from an empty
+    /// pool: no state, the start falls back to fallen).
+    pub(crate) fn draw_replay(&mut self, pool: &[ResetState]) {
+        self.replay =
+            (!pool.is_empty()).then(|| pool[self.rng.random_range(0..pool.len())].clone());
     }
 
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
@@ -576,6 +606,7 @@ impl Slot {
         self.falls_after_standing = 0;
         self.first_fall_step = None;
         self.replay_seen = 0;
+        self.replay_candidate = None;
         self.finished = None;
         self.command_timer = 0.0;
         self.push_timer = 0.0;
@@ -661,6 +692,7 @@ impl Slot {
             first_fall_step: self.first_fall_step,
             replay: self.replay.clone(),
             replay_seen: self.replay_seen,
+            replay_candidate: self.replay_candidate.clone(),
         }
     }
 
@@ -741,6 +773,7 @@ impl Slot {
         self.first_fall_step = s.first_fall_step;
         self.replay = s.replay;
         self.replay_seen = s.replay_seen;
+        self.replay_candidate = s.replay_candidate;
         Ok(())
     }
 

@@ -30,7 +30,7 @@ use ahc_terrain::{
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{EnvConfig, ForceRule, SceneKind, TaskKind};
+use crate::config::{EnvConfig, ForceRule, ReplaySource, SceneKind, TaskKind};
 use crate::context::RobotInfo;
 use crate::error::EnvError;
 use crate::level_curriculum::LevelWindow;
@@ -94,6 +94,9 @@ pub struct EpisodeStats {
     pub replay_starts: usize,
     /// Share of `replay_starts` that recovered; None when there were none.
     pub replay_start_recovered_share: Option<f64>,
+    /// Recover, `recover.replay_start_source = "recovered"`: states in the pool the replay
+    /// starts draw from, at the time of the summary (0 with the source `own`).
+    pub replay_pool: usize,
 }
 
 /// The curricula's state, saved with a checkpoint so that a resumed run goes on where it
@@ -138,6 +141,12 @@ pub struct EnvSnapshot {
     /// The clip curriculum's level and window (None in states written before it).
     #[serde(default)]
     clip_phase: Option<LevelWindow>,
+    /// The recovered episodes' states of `recover.replay_start_source = "recovered"` and the
+    /// next one to replace once full (empty in states written before it).
+    #[serde(default)]
+    replay_pool: Vec<ResetState>,
+    #[serde(default)]
+    replay_pool_next: usize,
 }
 
 /// N environments of one task.
@@ -163,6 +172,11 @@ pub struct VecEnv {
     /// The force curriculum's starting force [N] (0 without it): the cap of
     /// [`ForceRule::Recovered`] and [`ForceRule::Reached`].
     initial_lift_force: f64,
+    /// Recover, `recover.replay_start_source = "recovered"`: one state of each recovered
+    /// fallen or replay start (base relative to its env's origin), at most
+    /// `recover.replay_pool_size`, the oldest replaced first (`replay_pool_next`).
+    replay_pool: Vec<ResetState>,
+    replay_pool_next: usize,
 }
 
 impl VecEnv {
@@ -309,6 +323,8 @@ impl VecEnv {
             clip_phase: LevelWindow::new(levels.clip_phase),
             steps: 0,
             initial_lift_force: lift_force,
+            replay_pool: Vec::new(),
+            replay_pool_next: 0,
         };
         env.gather();
         Ok(env)
@@ -611,6 +627,7 @@ impl VecEnv {
             }
         }
         self.update_levels(&done);
+        self.pool_replay_states(&done);
         for &i in &done {
             let ep = self.slots[i].finished.clone().expect("done");
             self.finished.push(ep);
@@ -624,6 +641,37 @@ impl VecEnv {
         match &self.pool {
             Some(p) => p.install(|| self.slots.par_iter_mut().for_each(reset)),
             None => self.slots.iter_mut().for_each(reset),
+        }
+    }
+
+    /// Recover, `recover.replay_start_source = "recovered"`: the state each recovered fallen
+    /// or replay start among `done` recorded joins the pool, then every env in `done` draws
+    /// its next replay state from it (in env order, each with its own stream: the same run
+    /// on any thread count).
+    fn pool_replay_states(&mut self, done: &[usize]) {
+        let r = &self.shared.cfg.recover;
+        if self.shared.cfg.task != TaskKind::Recover
+            || r.replay_start_share <= 0.0
+            || r.replay_start_source != ReplaySource::Recovered
+        {
+            return;
+        }
+        for &i in done {
+            let slot = &mut self.slots[i];
+            let candidate = slot.take_replay_candidate();
+            let ep = slot.finished.as_ref().expect("done");
+            let offered = matches!(ep.start, Start::Fallen | Start::Replay) && ep.recovered();
+            if let (true, Some(state)) = (offered, candidate) {
+                if self.replay_pool.len() < r.replay_pool_size {
+                    self.replay_pool.push(state);
+                } else {
+                    self.replay_pool[self.replay_pool_next] = state;
+                    self.replay_pool_next = (self.replay_pool_next + 1) % r.replay_pool_size;
+                }
+            }
+        }
+        for &i in done {
+            self.slots[i].draw_replay(&self.replay_pool);
         }
     }
 
@@ -658,6 +706,12 @@ impl VecEnv {
         }
     }
 
+    /// Recover, `recover.replay_start_source = "recovered"`: the pool the replay starts draw
+    /// from (`[<= recover.replay_pool_size]`, base positions relative to the env's origin).
+    pub fn replay_pool(&self) -> &[ResetState] {
+        &self.replay_pool
+    }
+
     /// The G1 of this scene with its visual meshes, for rendering only (same ground, same
     /// `qpos` layout as the envs' models; see [`ahc_sim::build_g1_visual`]).
     pub fn visual_model(&self) -> Result<ahc_sim::G1Model, EnvError> {
@@ -684,6 +738,8 @@ impl VecEnv {
             window: (self.randomization.successes, self.randomization.episodes),
             steps: self.steps,
             clip_phase: Some(self.clip_phase),
+            replay_pool: self.replay_pool.clone(),
+            replay_pool_next: self.replay_pool_next,
         })
     }
 
@@ -727,6 +783,8 @@ impl VecEnv {
             _ => LevelWindow::new(self.shared.cfg.recover.clip_curriculum.start_level()),
         };
         self.steps = s.steps;
+        self.replay_pool = s.replay_pool;
+        self.replay_pool_next = s.replay_pool_next;
         self.gather();
         Ok(())
     }
@@ -865,6 +923,7 @@ impl VecEnv {
             clip_start_recovered_share: recovered_share(&clip),
             replay_starts: replay.len(),
             replay_start_recovered_share: recovered_share(&replay),
+            replay_pool: self.replay_pool.len(),
             ..EpisodeStats::default()
         };
         if eps.is_empty() {

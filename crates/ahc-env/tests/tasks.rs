@@ -870,6 +870,91 @@ fn the_lift_fades_over_its_head_band() {
 }
 
 #[test]
+fn recovered_replay_starts_draw_from_a_pool_of_recovered_episodes_states() {
+    // `recover.replay_start_source = "recovered"`: each episode's reservoir pick joins the
+    // VecEnv's pool only when the episode recovered (here: fallen starts carried up by a lift
+    // of three body weights; the unlifted replay starts fall), the pool keeps the newest
+    // `replay_pool_size`, and every replay start begins in a pooled state.
+    use ahc_env::slot::Start;
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.episode_length = 0.4; // 20 steps
+    cfg.recover.unactuated = 0.1; // 5 of them limp
+    cfg.recover.replay_start_share = 0.5;
+    // Up to 1 m: the last step of a recovered episode (head above 1 m) is never picked, so
+    // every pick is a state the test saw after a step.
+    cfg.recover.replay_start_head_band = [0.0, 1.0];
+    cfg.recover.replay_start_source = ahc_env::config::ReplaySource::Recovered;
+    cfg.recover.replay_pool_size = 3;
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.initial_share = 3.0;
+    cfg.recover.force_curriculum.min_uprightness = -2.0;
+    let n = 6;
+    let mut env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+    let mut rng = stream(5, 0, "test-actions");
+    // Every joint angle vector each env's sim passed through in its current episode.
+    let mut seen: Vec<Vec<[f64; 20]>> = vec![Vec::new(); n];
+    let (mut replays, mut pooled, mut recovered) = (0, 0, 0);
+    for _ in 0..200 {
+        let before = env.replay_pool().to_vec();
+        let actions: Vec<f32> = (0..n * 20)
+            .map(|_| rng.random_range(-1.0f32..=1.0))
+            .collect();
+        env.step(&actions).unwrap();
+        let st = env.drain_episodes();
+        let ups = (st.recovered_share * st.count as f64).round() as usize
+            + st.replay_start_recovered_share
+                .map_or(0, |r| (r * st.replay_starts as f64).round() as usize);
+        recovered += ups;
+        let pool = env.replay_pool().to_vec();
+        assert!(pool.len() <= 3, "the pool keeps at most replay_pool_size");
+        assert_eq!(st.replay_pool, pool.len());
+        let new: Vec<_> = pool.iter().filter(|p| !before.contains(p)).collect();
+        assert!(
+            new.len() <= ups,
+            "{} states joined from {ups} recovered episodes",
+            new.len()
+        );
+        for state in &new {
+            pooled += 1;
+            assert!(
+                (0..n).any(|i| seen[i].contains(&state.q)),
+                "a pooled state is one an env passed through in the episode that recovered"
+            );
+        }
+        for (i, s) in env.slots().iter().enumerate() {
+            if env.terminated[i] || env.truncated[i] {
+                seen[i].clear();
+                if s.start() == Start::Replay {
+                    replays += 1;
+                    let r = s.replay_state().expect("a replay start has a state");
+                    assert!(
+                        pool.contains(r),
+                        "env {i}: a replay start draws from the pool"
+                    );
+                    assert_eq!(s.sim.reset_state().q, r.q);
+                }
+            } else {
+                seen[i].push(s.sim.state().q);
+            }
+        }
+    }
+    assert!(
+        recovered > 0 && pooled > 3,
+        "{recovered} recovered, {pooled} states pooled"
+    );
+    assert!(replays > 2, "{replays} replay starts");
+    // The pool travels with the env's snapshot.
+    let snap = env.snapshot().unwrap();
+    let mut back = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+    back.restore(snap).unwrap();
+    assert_eq!(back.replay_pool(), env.replay_pool());
+    cfg.recover.replay_pool_size = 0;
+    let err = VecEnv::new(cfg, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.replay_pool_size"), "{err}");
+}
+
+#[test]
 fn replay_starts_begin_in_a_state_of_the_envs_own_last_fallen_episode() {
     // `recover.replay_start_share`: a fallen-start episode offers each actuated step with the
     // head in the band to a one-state reservoir (its velocities included, the base relative

@@ -465,6 +465,7 @@ pub fn train_until(
             "episode/replay_start_recovered_share".into(),
             ep.replay_start_recovered_share.unwrap_or(f64::NAN),
         );
+        row.insert("episode/replay_pool".into(), ep.replay_pool as f64);
         // How episodes ended, as shares of those that ended: time-outs (the walk target), and
         // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
         let share = |n: usize| nan(n as f64 / ep.count.max(1) as f64);
