@@ -869,6 +869,19 @@ fn the_lift_fades_over_its_head_band() {
     assert!(err.contains("head_band"), "{err}");
 }
 
+/// The replay-start tests' recovery task: no randomization, 20-step episodes of which 5
+/// limp, half the episodes replay starts, the lift on whatever the posture.
+fn replay_config() -> EnvConfig {
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.episode_length = 0.4;
+    cfg.recover.unactuated = 0.1;
+    cfg.recover.replay_start_share = 0.5;
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.min_uprightness = -2.0;
+    cfg
+}
+
 #[test]
 fn recovered_replay_starts_draw_from_a_pool_of_recovered_episodes_states() {
     // `recover.replay_start_source = "recovered"`: each episode's reservoir pick joins the
@@ -876,19 +889,13 @@ fn recovered_replay_starts_draw_from_a_pool_of_recovered_episodes_states() {
     // of three body weights; the unlifted replay starts fall), the pool keeps the newest
     // `replay_pool_size`, and every replay start begins in a pooled state.
     use ahc_env::slot::Start;
-    let mut cfg = EnvConfig::recover();
-    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
-    cfg.recover.episode_length = 0.4; // 20 steps
-    cfg.recover.unactuated = 0.1; // 5 of them limp
-    cfg.recover.replay_start_share = 0.5;
+    let mut cfg = replay_config();
     // Up to 1 m: the last step of a recovered episode (head above 1 m) is never picked, so
     // every pick is a state the test saw after a step.
     cfg.recover.replay_start_head_band = [0.0, 1.0];
     cfg.recover.replay_start_source = ahc_env::config::ReplaySource::Recovered;
     cfg.recover.replay_pool_size = 3;
-    cfg.recover.force_curriculum.enabled = true;
     cfg.recover.force_curriculum.initial_share = 3.0;
-    cfg.recover.force_curriculum.min_uprightness = -2.0;
     let n = 6;
     let mut env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
     let mut rng = stream(5, 0, "test-actions");
@@ -961,14 +968,8 @@ fn replay_starts_begin_in_a_state_of_the_envs_own_last_fallen_episode() {
     // to the env's origin); a replay start begins exactly there, actuated, without the lift,
     // and is reported apart from the recovery statistics.
     use ahc_env::slot::Start;
-    let mut cfg = EnvConfig::recover();
-    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
-    cfg.recover.episode_length = 0.4; // 20 steps
-    cfg.recover.unactuated = 0.1; // 5 of them limp
-    cfg.recover.replay_start_share = 0.5;
+    let mut cfg = replay_config();
     cfg.recover.replay_start_head_band = [0.0, 2.0];
-    cfg.recover.force_curriculum.enabled = true;
-    cfg.recover.force_curriculum.min_uprightness = -2.0; // lift whatever the posture
     let n = 8;
     let mut env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
     let mut rng = stream(3, 0, "test-actions");
