@@ -141,12 +141,10 @@ pub struct EnvSnapshot {
     /// The clip curriculum's level and window (None in states written before it).
     #[serde(default)]
     clip_phase: Option<LevelWindow>,
-    /// The recovered episodes' states of `recover.replay_start_source = "recovered"` and the
-    /// next one to replace once full (empty in states written before it).
+    /// The recovered episodes' states of `recover.replay_start_source = "recovered"`, oldest
+    /// first (empty in states written before it).
     #[serde(default)]
     replay_pool: Vec<ResetState>,
-    #[serde(default)]
-    replay_pool_next: usize,
 }
 
 /// N environments of one task.
@@ -174,9 +172,8 @@ pub struct VecEnv {
     initial_lift_force: f64,
     /// Recover, `recover.replay_start_source = "recovered"`: one state of each recovered
     /// fallen or replay start (base relative to its env's origin), at most
-    /// `recover.replay_pool_size`, the oldest replaced first (`replay_pool_next`).
+    /// `recover.replay_pool_size`, oldest first (the first to go once full).
     replay_pool: Vec<ResetState>,
-    replay_pool_next: usize,
 }
 
 impl VecEnv {
@@ -324,7 +321,6 @@ impl VecEnv {
             steps: 0,
             initial_lift_force: lift_force,
             replay_pool: Vec::new(),
-            replay_pool_next: 0,
         };
         env.gather();
         Ok(env)
@@ -662,12 +658,12 @@ impl VecEnv {
             let ep = slot.finished.as_ref().expect("done");
             let offered = matches!(ep.start, Start::Fallen | Start::Replay) && ep.recovered();
             if let (true, Some(state)) = (offered, candidate) {
-                if self.replay_pool.len() < r.replay_pool_size {
-                    self.replay_pool.push(state);
-                } else {
-                    self.replay_pool[self.replay_pool_next] = state;
-                    self.replay_pool_next = (self.replay_pool_next + 1) % r.replay_pool_size;
-                }
+                // A success is rare (one per tens of episodes): shifting at most
+                // `replay_pool_size` states costs nothing next to the episode. A pool restored
+                // under a smaller size loses its oldest at once.
+                let over = (self.replay_pool.len() + 1).saturating_sub(r.replay_pool_size);
+                self.replay_pool.drain(..over);
+                self.replay_pool.push(state);
             }
         }
         for &i in done {
@@ -739,7 +735,6 @@ impl VecEnv {
             steps: self.steps,
             clip_phase: Some(self.clip_phase),
             replay_pool: self.replay_pool.clone(),
-            replay_pool_next: self.replay_pool_next,
         })
     }
 
@@ -784,7 +779,6 @@ impl VecEnv {
         };
         self.steps = s.steps;
         self.replay_pool = s.replay_pool;
-        self.replay_pool_next = s.replay_pool_next;
         self.gather();
         Ok(())
     }
