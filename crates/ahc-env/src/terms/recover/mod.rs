@@ -40,6 +40,7 @@
 //! |---|---|---|---|
 //! | `post_fall_after_standing` | `I(h_base < 0.5 after h_head reached 1 m)`, once per fall | 0 | post_task |
 //! | `style_rise_speed` | `relu(v^world_z - v_rise)^2`, `v_rise` = `rise_speed_max` | 0 | style |
+//! | `style_shin_orientation` | `f_tol(mean_shins(u), [0.8, inf], 1, 0.1) I(h_base > h_stage1)`, `u` the shin's up-component (HoST's shank row) | 0 | style |
 //!
 //! The task group multiplies its terms (HoST; see `crate::term::Combine`), so both task scales
 //! are 1.
@@ -58,8 +59,10 @@
 //! - Knee deviation: the printed `min|theta| < -0.06` can never hold; HoST's `min theta < -0.06`
 //!   (hyper-extension) is used, one indicator for both knees.
 //! - Thigh orientation: `theta^z_thigh` is `-g^thigh_z`, the thigh's up-component from the
-//!   gravity in the thigh frame (HoST measures its shank from knee to foot; same idea). The
-//!   table prints no gate; HoST gates on `h_stage1` (`gate_thigh_orientation`, off by default).
+//!   gravity in the thigh frame. HoST's row measures the shank from knee to foot instead,
+//!   gated on `h_stage1`; that is not the same idea (a squat has its shins up and its thighs
+//!   flat), so it is a project term of its own, `style_shin_orientation`. The thigh row's gate
+//!   is `gate_thigh_orientation` (off by default: the table prints none).
 //! - Feet distance: the xy distance (not squared; HoST's norm) against 0.9 m.
 //! - Foot displacement: the printed `clip(-2 d^2, 0.3, inf)` is constant; HoST's
 //!   `exp(-2 max(d^2, 0.3))` is used, `d` the xy distance from the base (pelvis) to the feet's
@@ -132,6 +135,8 @@ pub struct RecoverTermParams {
     pub feet_distance_band: [f64; 2],
     /// Margin of `post_feet_distance`'s tolerance [m] (paper 0.1).
     pub feet_distance_margin: f64,
+    /// Lower bound of the shins' mean up-component in `style_shin_orientation` [-] (HoST 0.8).
+    pub shin_up_min: f64,
     /// Upward base speed above which `style_rise_speed` penalizes [m/s] (a project term;
     /// 0.6: a brisk human stand-up).
     pub rise_speed_max: f64,
@@ -158,6 +163,7 @@ impl Default for RecoverTermParams {
             base_height_target: 0.75,
             feet_distance_band: [0.3, 0.4],
             feet_distance_margin: 0.1,
+            shin_up_min: 0.8,
             rise_speed_max: 0.6,
         }
     }
@@ -171,7 +177,7 @@ impl RecoverTermParams {
         let unit = -1.0..=1.0;
         // (field, value, requirement holds, requirement); every value must also be finite.
         #[rustfmt::skip]
-        let rules: [(&str, f64, bool, String); 18] = [
+        let rules: [(&str, f64, bool, String); 19] = [
             ("h_stage1", p.h_stage1, p.h_stage1 > 0.0, "> 0".into()),
             ("h_stage2", p.h_stage2, p.h_stage2 >= p.h_stage1, format!(">= h_stage1 = {}", p.h_stage1)),
             ("h_stage3", p.h_stage3, p.h_stage3 >= p.h_stage2, format!(">= h_stage2 = {}", p.h_stage2)),
@@ -184,6 +190,7 @@ impl RecoverTermParams {
             ("knee_max", p.knee_max, p.knee_max > p.knee_min, format!("> knee_min = {}", p.knee_min)),
             ("shoulder_roll_margin", p.shoulder_roll_margin, p.shoulder_roll_margin >= 0.0, ">= 0".into()),
             ("thigh_up_min", p.thigh_up_min, unit.contains(&p.thigh_up_min), "in [-1, 1]".into()),
+            ("shin_up_min", p.shin_up_min, unit.contains(&p.shin_up_min), "in [-1, 1]".into()),
             ("feet_distance_max", p.feet_distance_max, p.feet_distance_max > 0.0, "> 0".into()),
             ("foot_displacement_min_sq", p.foot_displacement_min_sq, p.foot_displacement_min_sq >= 0.0,
                 ">= 0".into()),
@@ -378,6 +385,14 @@ pub fn terms(p: &RecoverTermParams) -> Vec<TermEntry> {
             0.0,
             Style,
         ),
+        TermEntry::new(
+            StyleShinOrientation {
+                min: p.shin_up_min,
+                h_stage1: p.h_stage1,
+            },
+            0.0,
+            Style,
+        ),
     ]
 }
 
@@ -448,7 +463,11 @@ mod tests {
     ];
 
     /// Terms this project adds after the table, in order.
-    const PROJECT_TERMS: [&str; 2] = ["post_fall_after_standing", "style_rise_speed"];
+    const PROJECT_TERMS: [&str; 3] = [
+        "post_fall_after_standing",
+        "style_rise_speed",
+        "style_shin_orientation",
+    ];
 
     #[test]
     fn terms_match_the_paper_table_in_order() {

@@ -116,6 +116,32 @@ impl Term for StyleThighOrientation {
     }
 }
 
+/// `f_tol(u_shin, [min, inf], 1, 0.1) * I(h_base > h_stage1)`, `u_shin` the mean of the two
+/// shins' up-components (knee straight above ankle: 1; [`ahc_sim::pd::shin_uprightness`], from
+/// the joint angles and the base's gravity direction): HoST's shank orientation, a project term
+/// beside the paper's thigh row.
+///
+/// Why: the thigh row pays only for vertical thighs, that is for standing, so a squat with the
+/// knees over the feet (shins 0.6-0.9 up), the posture a stand-up can be caught from, earns what
+/// sitting with the legs out earns; HoST's row pays for it once the pelvis is above `h_stage1`.
+#[derive(Clone, Copy, Debug)]
+pub struct StyleShinOrientation {
+    /// Lower bound on the mean up-component (HoST 0.8).
+    pub min: f64,
+    /// Base height above which the term is on [m] (HoST's h_stage1).
+    pub h_stage1: f64,
+}
+
+impl Term for StyleShinOrientation {
+    fn name(&self) -> &'static str {
+        "style_shin_orientation"
+    }
+    fn value(&self, ctx: &StepContext<'_>) -> f64 {
+        let up = ahc_sim::pd::shin_uprightness(&ctx.s.q, &ctx.s.gravity);
+        f_tol(up, [self.min, f64::INFINITY], 1.0, 0.1) * gate(ctx.base_height, Some(self.h_stage1))
+    }
+}
+
 /// `I(|p^xy_left_foot - p^xy_right_foot| > max)`, the feet's horizontal distance (world frame).
 #[derive(Clone, Copy, Debug)]
 pub struct StyleFeetDistance {
@@ -265,6 +291,27 @@ mod tests {
         f.s.q[13] = 0.2;
         f.s.q[17] = 0.03;
         assert_eq!(t.value(&f.ctx()), 1.0);
+    }
+
+    #[test]
+    fn shin_orientation() {
+        let mut f = Fixture::standing();
+        let t = StyleShinOrientation {
+            min: 0.8,
+            h_stage1: 0.45,
+        };
+        // Default pose, base upright: shins 0.94 up, inside [0.8, inf).
+        assert_eq!(t.value(&f.ctx()), 1.0);
+        // Straight legs (shins along the base's -z) and the base pitched so that the base's -z
+        // is 0.5 up: d = 0.3, 0.1^0.09 = 0.812831...
+        for i in [0, 1, 2, 3, 6, 7, 8, 9] {
+            f.s.q[i] = 0.0;
+        }
+        f.s.gravity = [0.75f64.sqrt(), 0.0, -0.5];
+        assert!((t.value(&f.ctx()) - 0.812_831).abs() < 1e-6);
+        // Pelvis at or below h_stage1: off.
+        f.base_height = 0.45;
+        assert_eq!(t.value(&f.ctx()), 0.0);
     }
 
     #[test]
