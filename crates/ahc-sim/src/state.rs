@@ -36,7 +36,7 @@ pub struct RobotState {
     /// ones under an action delay).
     pub q_target: [f64; NUM_JOINTS],
     /// Unit gravity direction in each thigh's frame, left then right: z = -1 when the thigh
-    /// hangs straight (HoST's thigh-orientation term).
+    /// hangs straight (the paper's thigh-orientation row).
     pub thigh_gravity: [[f64; 3]; 2],
     /// World z of the head sphere's centre [m].
     pub head_height: f64,
