@@ -4,7 +4,7 @@
 use mujoco_rs::prelude::*;
 
 use crate::error::SimError;
-use crate::model::GROUND_GEOM;
+use crate::model::{GROUND_GEOM, TERRAIN_GEOM};
 use crate::robot::{self, NUM_JOINTS, names};
 
 /// Where each named part of the G1 sits in the compiled model.
@@ -32,8 +32,9 @@ pub struct Layout {
     pub head_geom: usize,
     /// Geom ids of the 14 sole capsules.
     pub foot_geoms: Vec<usize>,
-    /// Geom id of the ground (plane or height field).
-    pub ground_geom: usize,
+    /// Geom ids of the ground: the plane, the plane and the height field standing on it, or a
+    /// height field alone (see `model::add_ground`).
+    pub ground_geoms: Vec<usize>,
     /// Body of each geom (copy of `geom_bodyid`).
     pub geom_body: Vec<usize>,
     /// Number of bodies (world included).
@@ -96,7 +97,9 @@ impl Layout {
                 find(model, MjtObjBase::mjOBJ_SITE, names::FOOT_SITES[1])?,
             ],
             head_geom: find(model, MjtObjBase::mjOBJ_GEOM, names::HEAD_GEOM)?,
-            ground_geom: find(model, MjtObjBase::mjOBJ_GEOM, GROUND_GEOM)?,
+            ground_geoms: std::iter::once(find(model, MjtObjBase::mjOBJ_GEOM, GROUND_GEOM)?)
+                .chain(find(model, MjtObjBase::mjOBJ_GEOM, TERRAIN_GEOM).ok())
+                .collect(),
             foot_geoms: (0..model.ffi().ngeom as usize)
                 .filter(|&g| {
                     model

@@ -3,8 +3,8 @@
 //! Steps (each named in errors): load the XML; delete the `<exclude>` pairs that name locked
 //! bodies; delete the waist and wrist joints; discard visual geoms and meshes; fuse the now static
 //! bodies into their parents; set mjlab's collision set-up (sole capsules condim 3, priority 1,
-//! the configured friction; other collision geoms condim 1); add the ground (a plane or a height
-//! field); add one `<motor>` per joint with its control range at the motor's effort limit
+//! the configured friction; other collision geoms condim 1); add the ground (a plane, a height
+//! field standing on the plane, or a height field with pits alone: see `add_ground`); add one `<motor>` per joint with its control range at the motor's effort limit
 //! (torques come from the PD law in Rust, see `pd.rs`); set armature, time step and solver.
 
 use std::sync::Arc;
@@ -30,12 +30,18 @@ pub enum Ground<'a> {
 
 /// Name of the G1's free joint in mjlab's file.
 pub const FREE_JOINT: &str = "floating_base_joint";
-/// Name of the ground geom.
+/// Name of the ground geom: the plane, or the height field of a field with pits.
 pub const GROUND_GEOM: &str = "ground";
+/// Name of the height-field geom of a field without pits, which stands on the plane.
+pub const TERRAIN_GEOM: &str = "terrain";
 /// Name of the height-field asset.
 pub const TERRAIN_HFIELD: &str = "terrain";
 /// Thickness of the height field's base below its lowest point [m].
 const HFIELD_BASE: f64 = 1.0;
+/// How far a field on the plane has its flat (height 0) vertices sunk below the plane [m]: more
+/// than a foot or a hand presses into the plane (5 mm standing, measured), so the plane alone
+/// carries the robot on flat ground.
+pub const FLAT_SINK: f64 = 0.02;
 
 /// The compiled model and the indices resolved from it.
 #[derive(Clone)]
@@ -268,6 +274,9 @@ fn add_scenery(spec: &mut MjSpec) -> Result<(), SimError> {
         reason: format!("no geom '{GROUND_GEOM}'"),
     })?;
     ground.set_material(GROUND_MATERIAL);
+    if let Some(terrain) = spec.geom_mut(TERRAIN_GEOM) {
+        terrain.set_material(GROUND_MATERIAL);
+    }
     Ok(())
 }
 
@@ -279,44 +288,73 @@ fn ground_geom_common(geom: &mut MjsGeom) {
 }
 
 fn add_ground(spec: &mut MjSpec, ground: Ground<'_>) {
-    match ground {
+    let field = match ground {
         Ground::Plane => {
-            let geom = spec.world_body_mut().add_geom();
-            geom.set_name(GROUND_GEOM).expect("unique ground name");
-            geom.set_type(MjtGeomBase::mjGEOM_PLANE);
-            *geom.size_mut() = [0.0, 0.0, 0.05];
-            ground_geom_common(geom);
+            add_plane(spec);
+            return;
         }
-        Ground::Terrain(field) => {
-            // MuJoCo normalizes elevation data to [0, 1] and scales it by size[2]; we hand it
-            // normalized data and place the geom at the field's lowest point.
-            let (lo, hi) = field.min_max();
-            let range = f64::from(hi - lo).max(1e-3);
-            let data: Vec<f32> = field
-                .heights
-                .iter()
-                .map(|h| ((f64::from(*h - lo)) / range) as f32)
-                .collect();
-            let half_x = 0.5 * f64::from(field.cell) * (field.nx - 1) as f64;
-            let half_y = 0.5 * f64::from(field.cell) * (field.ny - 1) as f64;
-            let hfield = spec.add_hfield();
-            hfield.set_name(TERRAIN_HFIELD).expect("unique hfield name");
-            hfield.set_nrow(field.ny as i32);
-            hfield.set_ncol(field.nx as i32);
-            *hfield.size_mut() = [half_x, half_y, range, HFIELD_BASE];
-            hfield.set_userdata(&data);
-            let geom = spec.world_body_mut().add_geom();
-            geom.set_name(GROUND_GEOM).expect("unique ground name");
-            geom.set_type(MjtGeomBase::mjGEOM_HFIELD);
-            geom.set_hfieldname(TERRAIN_HFIELD);
-            *geom.pos_mut() = [
-                f64::from(field.origin[0]) + half_x,
-                f64::from(field.origin[1]) + half_y,
-                f64::from(lo),
-            ];
-            ground_geom_common(geom);
-        }
+        Ground::Terrain(field) => field,
+    };
+    // MuJoCo collides a height field as a union of prisms: on flat ground it reports two to five
+    // times a plane's contacts, a fifth to a half of them with normals ~10 degrees off vertical,
+    // more the finer the cells (`examples/ground_compare.rs`); a recovery policy trained on the
+    // plane succeeds half as often on a flat field. A field without pits (no vertex below 0)
+    // therefore stands on a plane at z = 0 with its flat vertices sunk `FLAT_SINK` below it:
+    // the plane carries every contact on flat ground, the field those on its raised features.
+    // A field with pits (the training grid's down-slopes) stays a height field alone.
+    let (lo, hi) = field.min_max();
+    let on_plane = lo >= 0.0;
+    if on_plane {
+        add_plane(spec);
     }
+    let (lo, hi) = if on_plane {
+        (-FLAT_SINK, f64::from(hi).max(0.0))
+    } else {
+        (f64::from(lo), f64::from(hi))
+    };
+    // MuJoCo normalizes elevation data to [0, 1] and scales it by size[2]; we hand it normalized
+    // data and place the geom at the lowest point.
+    let range = (hi - lo).max(1e-3);
+    let data: Vec<f32> = field
+        .heights
+        .iter()
+        .map(|&h| {
+            let h = if on_plane && h <= 0.0 {
+                -FLAT_SINK
+            } else {
+                f64::from(h)
+            };
+            ((h - lo) / range) as f32
+        })
+        .collect();
+    let half_x = 0.5 * f64::from(field.cell) * (field.nx - 1) as f64;
+    let half_y = 0.5 * f64::from(field.cell) * (field.ny - 1) as f64;
+    let hfield = spec.add_hfield();
+    hfield.set_name(TERRAIN_HFIELD).expect("unique hfield name");
+    hfield.set_nrow(field.ny as i32);
+    hfield.set_ncol(field.nx as i32);
+    *hfield.size_mut() = [half_x, half_y, range, HFIELD_BASE];
+    hfield.set_userdata(&data);
+    let geom = spec.world_body_mut().add_geom();
+    let name = if on_plane { TERRAIN_GEOM } else { GROUND_GEOM };
+    geom.set_name(name).expect("unique ground name");
+    geom.set_type(MjtGeomBase::mjGEOM_HFIELD);
+    geom.set_hfieldname(TERRAIN_HFIELD);
+    *geom.pos_mut() = [
+        f64::from(field.origin[0]) + half_x,
+        f64::from(field.origin[1]) + half_y,
+        lo,
+    ];
+    ground_geom_common(geom);
+}
+
+/// MuJoCo's infinite plane at z = 0, named [`GROUND_GEOM`].
+fn add_plane(spec: &mut MjSpec) {
+    let geom = spec.world_body_mut().add_geom();
+    geom.set_name(GROUND_GEOM).expect("unique ground name");
+    geom.set_type(MjtGeomBase::mjGEOM_PLANE);
+    *geom.size_mut() = [0.0, 0.0, 0.05];
+    ground_geom_common(geom);
 }
 
 /// One torque motor per joint, control range = effort limit; armature from the motor specs.

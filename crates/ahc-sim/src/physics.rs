@@ -68,7 +68,7 @@ pub fn apply(base: &MjModel, layout: &Layout, p: &PhysicsParams) -> Result<MjMod
     }
     let mut m = base.clone();
     let zeta = damping_ratio(p.restitution);
-    for &g in layout.foot_geoms.iter().chain([&layout.ground_geom]) {
+    for &g in layout.foot_geoms.iter().chain(&layout.ground_geoms) {
         m.geom_friction_mut()[g][0] = p.friction;
         m.geom_solref_mut()[g][1] = zeta;
     }

@@ -22,7 +22,7 @@ fn physics_params_land_in_the_env_model_only() {
     a.set_model(Arc::new(m));
     let (ma, mb) = (a.model(), b.model());
     assert_eq!(ma.geom_friction()[l.foot_geoms[0]][0], 0.3);
-    assert_eq!(ma.geom_friction()[l.ground_geom][0], 0.3);
+    assert_eq!(ma.geom_friction()[l.ground_geoms[0]][0], 0.3);
     assert_eq!(
         mb.geom_friction()[l.foot_geoms[0]][0],
         cfg.foot_friction,

@@ -2,19 +2,27 @@
 //! with ray casts against the compiled model, and a robot placed at an origin lands on it.
 
 use ahc_sim::{Ground, NUM_JOINTS, RobotSim, SimConfig, build_g1};
-use ahc_terrain::{TerrainGridConfig, build_grid};
+use ahc_terrain::{
+    EvalTask, EvalTerrainConfig, TerrainGridConfig, TerrainKind, build_eval, build_grid,
+};
 
-/// Height of the simulated ground under (x, y), by a ray cast straight down from 5 m.
-fn ray_height(sim: &mut RobotSim, ground_geom: usize, x: f64, y: f64) -> f64 {
+/// The geom a ray cast straight down from 5 m at (x, y) hits first, and the height of the hit.
+fn ray_hit(sim: &mut RobotSim, x: f64, y: f64) -> (Option<usize>, f64) {
     let (geom, dist) = sim
         .data_mut()
         .ray(&[x, y, 5.0], &[0.0, 0.0, -1.0], None, true, None, None);
+    (geom, 5.0 - dist)
+}
+
+/// Height of the simulated ground under (x, y), asserting that the ray hits `ground_geom`.
+fn ray_height(sim: &mut RobotSim, ground_geom: usize, x: f64, y: f64) -> f64 {
+    let (geom, z) = ray_hit(sim, x, y);
     assert_eq!(
         geom,
         Some(ground_geom),
         "the ray at ({x}, {y}) hits the ground"
     );
-    5.0 - dist
+    z
 }
 
 #[test]
@@ -22,7 +30,12 @@ fn mujoco_height_field_matches_the_grid_and_origins_sit_on_it() {
     let terrain = build_grid(&TerrainGridConfig::default(), 3).unwrap();
     let cfg = SimConfig::default();
     let g1 = build_g1(&cfg, Ground::Terrain(&terrain.field)).unwrap();
-    let ground = g1.layout.ground_geom;
+    let ground = g1.layout.ground_geoms[0];
+    assert_eq!(
+        g1.layout.ground_geoms.len(),
+        1,
+        "a grid with pits is a height field alone"
+    );
     // The robot stands in the border's corner, clear of every ray below.
     let mut sim = RobotSim::new(&g1, &cfg, [0.5, 0.5, 0.0]);
     let f = &terrain.field;
@@ -89,5 +102,71 @@ fn robot_at_a_hard_patch_origin_lands_on_it() {
     assert!(
         (0.6..0.8).contains(&height),
         "base {height} m above the platform"
+    );
+}
+
+#[test]
+fn a_field_without_pits_stands_on_the_plane() {
+    let terrain = build_eval(&EvalTerrainConfig::default(), EvalTask::Recovery, 3).unwrap();
+    let f = &terrain.field;
+    assert!(f.min_max().0 >= 0.0, "the evaluation strip has no pits");
+    let cfg = SimConfig::default();
+    let g1 = build_g1(&cfg, Ground::Terrain(f)).unwrap();
+    let [plane, field] = g1.layout.ground_geoms[..] else {
+        panic!("a plane and a field: {:?}", g1.layout.ground_geoms);
+    };
+    let mut sim = RobotSim::new(&g1, &cfg, [0.5, 0.5, 0.0]);
+    // Raised vertices are the field's surface at their height; flat ones the plane's, at 0.
+    let (mut raised, mut flat) = (0, 0);
+    for idx in (0..f.heights.len()).step_by(97) {
+        let (ix, iy) = (idx % f.nx, idx / f.nx);
+        if ix < 20 || iy < 20 || ix + 1 == f.nx || iy + 1 == f.ny {
+            continue;
+        }
+        let [x, y] = f.vertex_pos(ix, iy);
+        let h = f64::from(f.vertex(ix, iy));
+        let (geom, z) = ray_hit(&mut sim, f64::from(x), f64::from(y));
+        if h > 0.0 {
+            assert_eq!(
+                geom,
+                Some(field),
+                "vertex ({ix}, {iy}) at {h} m is the field's"
+            );
+            assert!(
+                (z - h).abs() < 2e-3,
+                "vertex ({ix}, {iy}): mujoco {z} vs {h}"
+            );
+            raised += 1;
+        } else {
+            assert_eq!(geom, Some(plane), "flat vertex ({ix}, {iy}) is the plane's");
+            assert!(z.abs() < 1e-9, "the plane is at 0, hit at {z}");
+            flat += 1;
+        }
+    }
+    assert!(
+        raised > 20 && flat > 20,
+        "{raised} raised, {flat} flat vertices checked"
+    );
+    // A robot standing on the flat patch touches the plane only.
+    let p = terrain
+        .patches
+        .iter()
+        .find(|p| p.kind == TerrainKind::Flat)
+        .unwrap();
+    let mut sim = RobotSim::new(&g1, &cfg, p.start.map(f64::from));
+    for _ in 0..15 {
+        sim.step(&[0.0; NUM_JOINTS]);
+    }
+    let touching: Vec<usize> = sim
+        .data()
+        .contact()
+        .iter()
+        .flat_map(|c| [c.geom1 as usize, c.geom2 as usize])
+        .filter(|g| g1.layout.ground_geoms.contains(g))
+        .collect();
+    assert!(!touching.is_empty(), "the robot stands on the ground");
+    assert!(
+        touching.iter().all(|g| *g == plane),
+        "ground geoms touched: {touching:?}"
     );
 }
