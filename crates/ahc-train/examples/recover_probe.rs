@@ -1,5 +1,5 @@
 //! How a recovery teacher does alone: its own env config with no lift force, no randomization
-//! and full 10 s episodes from the fallen start, the actions drawn around the mean with the
+//! (unless `+rand` below) and full 10 s episodes from the fallen start, the actions drawn around the mean with the
 //! policy's standard deviation times each factor given (0 = the deterministic policy; `zero`:
 //! the zero action, the PD on the posture schedule's targets alone, no policy). Prints
 //! per factor: the share of episodes whose head stood above 1 m at the end, the share whose
@@ -20,7 +20,9 @@
 //! a depth drawn in [0, 1] toward the deep squat (`recover.standing_start_crouch = 1`);
 //! `clip:LO-HI` starts them at rest in a stand-up clip's pose at a phase drawn in [LO, HI] of
 //! the clip (`recover.clip_start_share = 1`, `clip_start_phase = [LO, HI]`; `clip` alone: 0-1).
-//! `+lift` after START (`fallen+lift`) keeps the training's lift force at its initial value
+//! `+rand=TERM@LEVEL` after START (`fallen+rand=kp@1`) randomizes that term of the table
+//! (`all`: every term) at LEVEL, the share of its range the curriculum draws from, instead of
+//! nothing. `+lift` last (`fallen+lift`) keeps the training's lift force at its initial value
 //! (each env's force moves only on its resets, which a probe has none of).
 //! BALANCE, a second teacher run, hands each env over to it while the robot stands (pelvis
 //! uprightness >= 0.9 and RMS leg deviation from the default pose <= LEGS rad) and back to
@@ -65,6 +67,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (start, lift) = match start.strip_suffix("+lift") {
         Some(s) => (s, true),
         None => (start, false),
+    };
+    let (start, randomize) = match start.split_once("+rand=") {
+        None => (start, None),
+        Some((s, spec)) => {
+            let bad = || format!("START: +rand={spec} (+rand=TERM@LEVEL, e.g. +rand=kp@1)");
+            let (term, level) = spec.split_once('@').ok_or_else(bad)?;
+            let level: f64 = level.parse().map_err(|_| bad())?;
+            (s, Some((term.to_string(), level)))
+        }
     };
     let (standing, crouch) = match start {
         "fallen" => (false, 0.0),
@@ -114,6 +125,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     cfg.recover.clip_curriculum.enabled = false;
     cfg.random_initial_episode_length = false;
     cfg.randomization.set_all(false);
+    if let Some((term, level)) = &randomize {
+        let names = cfg.randomization.terms().map(|(n, _)| n);
+        if term != "all" && !names.contains(&term.as_str()) {
+            return Err(
+                format!("START: +rand={term}: not a term of the table {names:?} or all").into(),
+            );
+        }
+        for (name, u) in cfg.randomization.terms_mut() {
+            u.enabled = term == "all" || name == term;
+        }
+        // The level is the curriculum's: on, starting (and staying, over one episode) there.
+        cfg.randomization.curriculum.enabled = true;
+        cfg.randomization.curriculum.initial_level = *level;
+    }
     cfg.recover.force_curriculum.enabled &= lift;
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
     let std: Vec<f32> = policy.log_std().iter().map(|v| v.exp()).collect();
@@ -133,7 +158,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     println!(
-        "{} (iteration {}): {envs} envs x {} s from {} starts, {}, no randomization",
+        "{} (iteration {}): {envs} envs x {} s from {} starts, {}, {}",
         run.display(),
         policy.iteration,
         cfg.recover.episode_length,
@@ -147,6 +172,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "the training's initial lift (fixed)"
         } else {
             "no lift"
+        },
+        match &randomize {
+            Some((term, level)) => format!("randomized: {term} at level {level}"),
+            None => "no randomization".into(),
         }
     );
     println!(
