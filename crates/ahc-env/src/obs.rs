@@ -149,6 +149,31 @@ pub fn write_proprio(
     }
 }
 
+/// The least std [in the slice's unit] a teacher's normalizer divides each privileged value by:
+/// for the randomized parameters (friction, Kp and Kd scales, payload, CoM shift) the std of a
+/// uniform draw over the configured range, `(hi - lo) / sqrt(12)` (whether the term is on or
+/// not, as an evaluation may switch it on); 0 for the rest. Why: a run whose randomization
+/// curriculum starts at the nominal robot sees these values constant, its running std stays
+/// ~0, and once the range widens a 5 % gain change reads as 5 standard units (the clip): the
+/// recovery teacher trained at level 0 fell from 0.31 to 0.02 under per-joint Kd x 0.8-1.25,
+/// and kept 0.36 when handed the nominal values instead (docs/results, session 24).
+pub fn privileged_std_floor(
+    r: &crate::randomization::RandomizationConfig,
+) -> [f64; PRIVILEGED_DIM] {
+    let std = |u: &crate::randomization::Uniform| (u.range[1] - u.range[0]).abs() / 12f64.sqrt();
+    let mut out = [0.0; PRIVILEGED_DIM];
+    out[0] = std(&r.friction);
+    for i in 0..NUM_JOINTS {
+        out[1 + i] = std(&r.kp);
+        out[21 + i] = std(&r.kd);
+    }
+    out[41] = std(&r.payload);
+    for k in 0..3 {
+        out[42 + k] = std(&r.com_offset);
+    }
+    out
+}
+
 /// What the privileged observation reports about the episode's randomization.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PrivilegedInfo {
@@ -187,6 +212,21 @@ pub fn write_privileged(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn privileged_floors_are_the_ranges_stds() {
+        let r = crate::randomization::RandomizationConfig::default();
+        let f = privileged_std_floor(&r);
+        // Kp and Kd x 0.8-1.25: 0.45 / sqrt(12); friction 0.1-1.0; payload -2..5 kg; CoM +-3 cm.
+        assert!((f[1] - 0.129_904).abs() < 1e-6 && f[1..41].iter().all(|v| *v == f[1]));
+        assert!((f[0] - 0.259_808).abs() < 1e-6, "{}", f[0]);
+        assert!((f[41] - 2.020_726).abs() < 1e-6, "{}", f[41]);
+        assert!((f[42] - 0.017_321).abs() < 1e-6 && f[44] == f[42]);
+        assert!(
+            f[45..].iter().all(|v| *v == 0.0),
+            "no floor past the CoM shift"
+        );
+    }
 
     #[test]
     fn layouts_add_up() {

@@ -114,14 +114,36 @@ impl RunningNorm {
     /// # Panics
     /// If `x.len()` is not a multiple of `dim`.
     pub fn normalize(&self, x: &mut [f32]) {
+        self.normalize_floored(x, &[]);
+    }
+
+    /// [`normalize`](Self::normalize) with each feature's std taken as at least `floor[i]`
+    /// (`floor` empty: no floor, else `dim` values; 0 leaves a feature as it is). A feature
+    /// that was constant while the statistics were gathered (a randomized parameter while its
+    /// range was narrowed to nothing) is then divided by its floor, not by `epsilon`: a later
+    /// deviation reads as its share of the floor instead of a hundred times itself.
+    ///
+    /// # Panics
+    /// If `x.len()` is not a multiple of `dim`, or `floor` is neither empty nor `dim` long.
+    pub fn normalize_floored(&self, x: &mut [f32], floor: &[f64]) {
         let d = self.dim;
         assert!(
             d > 0 && x.len().is_multiple_of(d),
             "RunningNorm::normalize: {} values is not a whole number of rows of dim {d}",
             x.len()
         );
+        assert!(
+            floor.is_empty() || floor.len() == d,
+            "RunningNorm::normalize_floored: {} floors for dim {d}",
+            floor.len()
+        );
         let eps = f64::from(self.epsilon);
-        let inv: Vec<f64> = self.var.iter().map(|v| 1.0 / (v.sqrt() + eps)).collect();
+        let inv: Vec<f64> = self
+            .var
+            .iter()
+            .enumerate()
+            .map(|(i, v)| 1.0 / (v.sqrt().max(floor.get(i).copied().unwrap_or(0.0)) + eps))
+            .collect();
         let clip = self.clip;
         for row in x.chunks_exact_mut(d) {
             for ((v, &m), &s) in row.iter_mut().zip(&self.mean).zip(&inv) {

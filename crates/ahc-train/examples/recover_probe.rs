@@ -22,7 +22,9 @@
 //! the clip (`recover.clip_start_share = 1`, `clip_start_phase = [LO, HI]`; `clip` alone: 0-1).
 //! `+rand=TERM@LEVEL` after START (`fallen+rand=kp@1`) randomizes that term of the table
 //! (`all`: every term) at LEVEL, the share of its range the curriculum draws from, instead of
-//! nothing. `+lift` last (`fallen+lift`) keeps the training's lift force at its initial value
+//! nothing; `+blind` after it (`fallen+rand=kd@1+blind`) hands the policy the nominal robot's
+//! privileged values (friction, Kp and Kd scales, payload, CoM shift) instead of the drawn ones:
+//! the physics randomized, the teacher's inputs not. `+lift` last (`fallen+lift`) keeps the training's lift force at its initial value
 //! (each env's force moves only on its resets, which a probe has none of).
 //! BALANCE, a second teacher run, hands each env over to it while the robot stands (pelvis
 //! uprightness >= 0.9 and RMS leg deviation from the default pose <= LEGS rad) and back to
@@ -65,6 +67,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect::<Result<_, String>>()?;
     let start = args.get(3).map_or("fallen", String::as_str);
     let (start, lift) = match start.strip_suffix("+lift") {
+        Some(s) => (s, true),
+        None => (start, false),
+    };
+    let (start, blind) = match start.strip_suffix("+blind") {
         Some(s) => (s, true),
         None => (start, false),
     };
@@ -139,6 +145,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cfg.randomization.curriculum.enabled = true;
         cfg.randomization.curriculum.initial_level = *level;
     }
+    // The privileged slices a randomization draws (those before the base's velocity), as the
+    // nominal robot has them: what `+blind` hands the policy.
+    let nominal_privileged: Option<Vec<f32>> = if blind {
+        let drawn: usize = ahc_env::obs::PRIVILEGED_LAYOUT
+            .iter()
+            .take_while(|(name, _)| *name != "base_lin_vel")
+            .map(|(_, n)| n)
+            .sum();
+        let mut nominal = cfg.clone();
+        nominal.randomization.set_all(false);
+        Some(VecEnv::new(nominal, 1, 0, 7)?.privileged[..drawn].to_vec())
+    } else {
+        None
+    };
     cfg.recover.force_curriculum.enabled &= lift;
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
     let std: Vec<f32> = policy.log_std().iter().map(|v| v.exp()).collect();
@@ -174,7 +194,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "no lift"
         },
         match &randomize {
-            Some((term, level)) => format!("randomized: {term} at level {level}"),
+            Some((term, level)) => format!(
+                "randomized: {term} at level {level}{}",
+                if blind {
+                    " (the policy sees the nominal privileged values)"
+                } else {
+                    ""
+                }
+            ),
             None => "no randomization".into(),
         }
     );
@@ -202,6 +229,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let posture = cfg.sim.posture_scale();
         let a_dim = std.len();
         for _ in 0..steps - 1 {
+            if let Some(nominal) = &nominal_privileged {
+                let p = env.privileged_dim();
+                for i in 0..envs {
+                    env.privileged[i * p..i * p + nominal.len()].copy_from_slice(nominal);
+                }
+            }
             write_actor_rows(&env.history, &env.obs, &env.privileged, envs, &mut rows);
             let mut a = match f {
                 Some(_) => policy.mean(&rows),

@@ -3,7 +3,8 @@
 //!
 //! # Inputs (from `ahc_rl::teacher_env::TeacherEnv`)
 //! - actor obs `[N, H*69 + 69 + 51]`: history, proprioception, privileged, each normalized by a
-//!   running normalizer (updated while collecting);
+//!   running normalizer (updated while collecting), the randomized privileged values' std
+//!   floored at their ranges' (`TeacherAc::floor_privileged`);
 //! - critic obs `[N, 69 + 51]`.
 //!
 //! # Loss (per minibatch, `M` samples)
@@ -14,6 +15,7 @@
 //! reproducible.
 
 use crate::error::{Result, TrainError};
+use ahc_env::randomization::RandomizationConfig;
 use ahc_nn::{Critics, NetConfig, RunningNorm, TeacherActor};
 use ahc_rl::ppo::{ActOut, ActorCritic, Minibatch, PpoConfig, UpdateStats};
 use burn::grad_clipping::GradientClippingConfig;
@@ -58,6 +60,26 @@ pub struct TeacherAc {
     /// next minibatch finds the KL past `ppo.max_kl` (one Adam step has moved this policy from
     /// KL 0 to 189 and wrecked it).
     before_last_step: Option<(TeacherModel, ModuleOptimizer)>,
+    /// Least std per feature of the actor and critic normalizers (empty: none): see
+    /// [`TeacherAc::floor_privileged`].
+    actor_floor: Vec<f64>,
+    critic_floor: Vec<f64>,
+}
+
+/// Least std per feature for a row of `width` values that ends with the privileged
+/// observation: [`ahc_env::obs::privileged_std_floor`] of `r` on it, 0 before it.
+///
+/// # Panics
+/// If `width` is shorter than the privileged observation.
+pub fn privileged_floor(width: usize, r: &RandomizationConfig) -> Vec<f64> {
+    let p = ahc_env::obs::PRIVILEGED_DIM;
+    assert!(
+        width >= p,
+        "a row of {width} cannot end with {p} privileged values"
+    );
+    let mut floor = vec![0.0; width];
+    floor[width - p..].copy_from_slice(&ahc_env::obs::privileged_std_floor(r));
+    floor
 }
 
 /// Builds the teacher for an env with these widths, its weights drawn from `seed`.
@@ -99,6 +121,8 @@ pub fn teacher(
         inference: None,
         update_shards: 1,
         before_last_step: None,
+        actor_floor: Vec::new(),
+        critic_floor: Vec::new(),
     }
 }
 
@@ -107,6 +131,15 @@ impl TeacherAc {
         self.model
             .as_ref()
             .expect("the model is only taken during an optimizer step")
+    }
+
+    /// Floors the normalizers' std on the privileged values a randomization draws at the std of
+    /// their configured ranges in `r`, so a parameter that stayed nominal while the statistics
+    /// were gathered does not read as a hundredfold deviation once it varies (the rows end
+    /// with the privileged observation; `privileged_floor`).
+    pub fn floor_privileged(&mut self, r: &RandomizationConfig) {
+        self.actor_floor = privileged_floor(self.history_dim + self.actor_in, r);
+        self.critic_floor = privileged_floor(self.critic_dim, r);
     }
 
     /// Makes the pending statistics equal to the ones in use (after loading a checkpoint).
@@ -144,7 +177,7 @@ impl TeacherAc {
     pub fn mean(&self, actor_obs: &[f32]) -> Vec<f32> {
         let n = actor_obs.len() / (self.history_dim + self.actor_in);
         let mut x = actor_obs.to_vec();
-        self.actor_norm.normalize(&mut x);
+        self.actor_norm.normalize_floored(&mut x, &self.actor_floor);
         let m = self.model().valid();
         vals(self.actor_forward(&m, &x, n, &ahc_nn::device()))
     }
@@ -231,9 +264,10 @@ impl ActorCritic for TeacherAc {
         self.pending_actor_norm.update(actor_obs);
         self.pending_critic_norm.update(critic_obs);
         let mut a = actor_obs.to_vec();
-        self.actor_norm.normalize(&mut a);
+        self.actor_norm.normalize_floored(&mut a, &self.actor_floor);
         let mut c = critic_obs.to_vec();
-        self.critic_norm.normalize(&mut c);
+        self.critic_norm
+            .normalize_floored(&mut c, &self.critic_floor);
         if self.inference.is_none() {
             self.inference = Some(self.model().valid());
             self.rollout_log_std = vals(self.model().actor.log_std());
@@ -254,7 +288,8 @@ impl ActorCritic for TeacherAc {
     fn values(&mut self, critic_obs: &[f32]) -> Vec<f32> {
         let n = critic_obs.len() / self.critic_dim;
         let mut c = critic_obs.to_vec();
-        self.critic_norm.normalize(&mut c);
+        self.critic_norm
+            .normalize_floored(&mut c, &self.critic_floor);
         let dev = ahc_nn::device();
         let x = t2(&c, n, self.critic_dim, &dev);
         match &self.inference {
@@ -268,8 +303,10 @@ impl ActorCritic for TeacherAc {
         self.inference = None;
         let m_rows = mb.advantages.len();
         let mut normalized = Minibatch::rows(mb, 0..m_rows);
-        self.actor_norm.normalize(&mut normalized.actor_obs);
-        self.critic_norm.normalize(&mut normalized.critic_obs);
+        self.actor_norm
+            .normalize_floored(&mut normalized.actor_obs, &self.actor_floor);
+        self.critic_norm
+            .normalize_floored(&mut normalized.critic_obs, &self.critic_floor);
         let model = self.model.take().expect("model present");
 
         // Shard k's loss is the mean over its rows times rows_k / M, so the shards' gradients

@@ -24,6 +24,8 @@ pub struct TeacherPolicy {
     pub cfg: TrainConfig,
     model: TeacherModel,
     norm: RunningNorm,
+    /// The normalizer's least std per feature (`teacher_ac::privileged_floor`), as in training.
+    floor: Vec<f64>,
     history_dim: usize,
     actor_in: usize,
     log_std: Vec<f32>,
@@ -77,6 +79,7 @@ impl TeacherPolicy {
         let model = ahc_nn::checkpoint::from_bytes(model, bytes, &path)?;
         let model = model.valid();
         let norm = read_norm(&dir, "actor_norm.json", h + d + p)?;
+        let floor = crate::teacher_ac::privileged_floor(h + d + p, &cfg.env.randomization);
         let log_std = vals(model.actor.log_std());
         Ok(Self {
             run: run.to_path_buf(),
@@ -84,6 +87,7 @@ impl TeacherPolicy {
             cfg,
             model,
             norm,
+            floor,
             history_dim: h,
             actor_in: d + p,
             log_std,
@@ -103,7 +107,7 @@ impl TeacherPolicy {
             return Vec::new();
         }
         let mut x = actor_obs.to_vec();
-        self.norm.normalize(&mut x);
+        self.norm.normalize_floored(&mut x, &self.floor);
         let dev = ahc_nn::device();
         let x = t2(&x, n, w, &dev);
         let hist = x.clone().slice([0..n, 0..self.history_dim]);

@@ -244,6 +244,7 @@ pub fn train_until(
         cfg.seed,
     );
     ac.update_shards = cfg.update_shards;
+    ac.floor_privileged(&cfg.env.randomization);
     // The group weights come from the env config (`env.recover.group_weights`); a config
     // that also sets `ppo.group_weights` must agree with it (older run directories do).
     let weights = env.inner.env.group_weights();

@@ -92,3 +92,44 @@ fn the_shipped_balance_probe_still_keeps_standing_starts_up_for_10_s() {
         "only {kept} of {n} standing starts stayed up for 10 s"
     );
 }
+
+/// `policies/recover-angvel-probe` trained on the nominal robot only (randomization level 0), so
+/// its running normalizer saw the Kd scales constant at 1. With the normalizer's std floored at
+/// the Kd range's (`TeacherAc::floor_privileged`), Kd 5 % up on every joint moves its mean
+/// action by little (0.29 at most over 16 envs x 50 steps, measured); divided by the
+/// normalizer's epsilon instead, the same change reads as 5 standard units on 20 inputs and
+/// moves an action by 4.5 (measured), and the policy's stand-up went from 0.31 to 0.08 under
+/// Kd x 0.94-1.075 (docs/results, session 24).
+#[test]
+fn a_gain_the_recovery_teacher_never_saw_vary_moves_its_actions_little() {
+    let run = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../policies/recover-angvel-probe");
+    let policy = TeacherPolicy::load(&run).unwrap();
+    let mut cfg = policy.cfg.env.clone();
+    cfg.randomization.set_all(false);
+    let n = 16;
+    let mut env = VecEnv::new(cfg, n, 0, 1).unwrap();
+    let mut rows = Vec::new();
+    let mut worst: f32 = 0.0;
+    for _ in 0..50 {
+        write_actor_rows(&env.history, &env.obs, &env.privileged, n, &mut rows);
+        let a = policy.mean(&rows);
+        // The Kd scales: the privileged observation's values 21..41, at the end of each row.
+        let w = rows.len() / n;
+        let kd = w - ahc_env::obs::PRIVILEGED_DIM + 21;
+        let mut bumped = rows.clone();
+        for i in 0..n {
+            for v in &mut bumped[i * w + kd..i * w + kd + 20] {
+                *v *= 1.05;
+            }
+        }
+        let b = policy.mean(&bumped);
+        worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(worst, f32::max);
+        env.step(&a).unwrap();
+    }
+    eprintln!("largest change of a mean action under Kd x 1.05: {worst}");
+    assert!(worst < 0.5, "Kd x 1.05 moved a mean action by {worst}");
+}

@@ -37,6 +37,27 @@ fn normalize_divides_by_std_plus_eps_and_clips() {
 }
 
 #[test]
+fn a_floor_keeps_a_feature_that_was_constant_from_exploding() {
+    // Feature 0 constant at 1.0 (a gain scale at the nominal robot), feature 1 varied.
+    let mut n = RunningNorm::new(2);
+    n.update(&[1.0, 10.0, 1.0, 20.0, 1.0, 30.0, 1.0, 40.0]);
+    let row = [1.05f32, 10.0];
+    // Without a floor a 5 % deviation is divided by epsilon: 0.05 / 0.01 = 5 (the clip).
+    let mut x = row;
+    n.normalize(&mut x);
+    assert!((x[0] - 5.0).abs() < 1e-4, "{}", x[0]);
+    // With a floor of 0.13 it reads 0.05 / (0.13 + 0.01) = 0.357; a floor below the std
+    // (feature 1: sqrt(125) = 11.2) changes nothing, and an empty floor is `normalize`.
+    let mut y = row;
+    n.normalize_floored(&mut y, &[0.13, 1.0]);
+    assert!((y[0] - 0.357_142_9).abs() < 1e-5, "{}", y[0]);
+    assert_eq!(y[1], x[1]);
+    let mut z = row;
+    n.normalize_floored(&mut z, &[]);
+    assert_eq!(z, x);
+}
+
+#[test]
 fn vec_round_trip_and_length_error() {
     let mut n = RunningNorm::new(3);
     n.update(&[1.0, 2.0, 3.0, -1.0, 0.5, 7.0]);
