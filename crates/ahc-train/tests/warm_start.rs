@@ -51,6 +51,8 @@ fn a_warm_start_keeps_the_upright_joint_targets_and_checks_its_source() {
         cfg.ppo.max_grad_norm,
         7,
     );
+    // As `ahc train` builds it: the privileged values' std floored as `TeacherPolicy` has it.
+    b.floor_privileged(&cfg.env.randomization);
     let line = warm_start(&mut b, &cfg, &src).unwrap();
     assert!(line.contains("x 3.3333"), "{line}");
 
