@@ -162,14 +162,18 @@ pub fn privileged_std_floor(
 ) -> [f64; PRIVILEGED_DIM] {
     let std = |u: &crate::randomization::Uniform| (u.range[1] - u.range[0]).abs() / 12f64.sqrt();
     let mut out = [0.0; PRIVILEGED_DIM];
-    out[0] = std(&r.friction);
-    for i in 0..NUM_JOINTS {
-        out[1 + i] = std(&r.kp);
-        out[21 + i] = std(&r.kd);
-    }
-    out[41] = std(&r.payload);
-    for k in 0..3 {
-        out[42 + k] = std(&r.com_offset);
+    let mut at = 0;
+    for (name, n) in PRIVILEGED_LAYOUT {
+        let floor = match name {
+            "friction" => std(&r.friction),
+            "kp_scale" => std(&r.kp),
+            "kd_scale" => std(&r.kd),
+            "payload" => std(&r.payload),
+            "com_shift" => std(&r.com_offset),
+            _ => 0.0,
+        };
+        out[at..at + n].fill(floor);
+        at += n;
     }
     out
 }

@@ -4,8 +4,9 @@
 //! bodies; delete the waist and wrist joints; discard visual geoms and meshes; fuse the now static
 //! bodies into their parents; set mjlab's collision set-up (sole capsules condim 3, priority 1,
 //! the configured friction; other collision geoms condim 1); add the ground (a plane, a height
-//! field standing on the plane, or a height field with pits alone: see `add_ground`); add one `<motor>` per joint with its control range at the motor's effort limit
-//! (torques come from the PD law in Rust, see `pd.rs`); set armature, time step and solver.
+//! field standing on the plane, or a height field with pits alone: see `add_ground`); add one
+//! `<motor>` per joint with its control range at the motor's effort limit (torques come from
+//! the PD law in Rust, see `pd.rs`); set armature, time step and solver.
 
 use std::sync::Arc;
 
@@ -302,31 +303,27 @@ fn add_ground(spec: &mut MjSpec, ground: Ground<'_>) {
     // therefore stands on a plane at z = 0 with its flat vertices sunk `FLAT_SINK` below it:
     // the plane carries every contact on flat ground, the field those on its raised features.
     // A field with pits (the training grid's down-slopes) stays a height field alone.
-    let (lo, hi) = field.min_max();
-    let on_plane = lo >= 0.0;
+    let on_plane = field.min_max().0 >= 0.0;
     if on_plane {
         add_plane(spec);
     }
-    let (lo, hi) = if on_plane {
-        (-FLAT_SINK, f64::from(hi).max(0.0))
-    } else {
-        (f64::from(lo), f64::from(hi))
-    };
-    // MuJoCo normalizes elevation data to [0, 1] and scales it by size[2]; we hand it normalized
-    // data and place the geom at the lowest point.
-    let range = (hi - lo).max(1e-3);
-    let data: Vec<f32> = field
+    let heights: Vec<f64> = field
         .heights
         .iter()
         .map(|&h| {
-            let h = if on_plane && h <= 0.0 {
+            if on_plane && h <= 0.0 {
                 -FLAT_SINK
             } else {
                 f64::from(h)
-            };
-            ((h - lo) / range) as f32
+            }
         })
         .collect();
+    // MuJoCo normalizes elevation data to [0, 1] and scales it by size[2]; we hand it normalized
+    // data and place the geom at the lowest point.
+    let lo = heights.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = heights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let range = (hi - lo).max(1e-3);
+    let data: Vec<f32> = heights.iter().map(|h| ((h - lo) / range) as f32).collect();
     let half_x = 0.5 * f64::from(field.cell) * (field.nx - 1) as f64;
     let half_y = 0.5 * f64::from(field.cell) * (field.ny - 1) as f64;
     let hfield = spec.add_hfield();
