@@ -175,6 +175,7 @@ fn worker(
         _ => (cfg.recover_env.clone(), cfg.recover_amp.clone()),
     };
     let seed = cfg.seed + 1000 * rank as u64;
+    let randomization = env_cfg.randomization.clone();
     let vec_env = VecEnv::new(env_cfg, cfg.envs_per_task, cfg.threads, seed)?;
     let env_weights = vec_env.group_weights();
     let teacher_env = TeacherEnv::new(vec_env);
@@ -235,6 +236,7 @@ fn worker(
         net: cfg.net.clone(),
         env_actor_dim: env.actor_obs_dim(),
         critic_dim,
+        critic_floor: crate::teacher_ac::privileged_floor(critic_dim, &randomization),
         groups: critic_groups,
         exchange: ex,
         rank_tasks: rank_tasks.clone(),

@@ -13,7 +13,8 @@
 //!   distillation, kept fixed (so the actor is the same function on every worker and on the
 //!   robot);
 //! - critic obs `[N, 69 + 51]` (privileged: critics are not deployed), normalized by a running
-//!   normalizer of this worker.
+//!   normalizer of this worker, the std of the randomized privileged values floored at their
+//!   ranges' as in the teachers (`teacher_ac::privileged_floor`).
 
 use crate::error::{Result, TrainError};
 use ahc_exchange::Exchange;
@@ -89,6 +90,10 @@ pub struct SharedAc {
     pub actor_norm: RunningNorm,
     pub critic_norm: RunningNorm,
     pending_critic_norm: RunningNorm,
+    /// Least std per critic feature (`teacher_ac::privileged_floor` of the task's
+    /// randomization), as the teachers' normalizers have it: a parameter that stayed nominal
+    /// while the statistics were gathered does not read as a hundredfold deviation later.
+    critic_floor: Vec<f64>,
     pub exchange: Box<dyn Exchange>,
     /// Task (0 walk, 1 recover) of every rank.
     pub rank_tasks: Vec<usize>,
@@ -115,6 +120,8 @@ pub struct SharedAcParts {
     pub net: NetConfig,
     pub env_actor_dim: usize,
     pub critic_dim: usize,
+    /// Least std per critic feature (`critic_dim` values, or empty: none).
+    pub critic_floor: Vec<f64>,
     pub groups: usize,
     pub exchange: Box<dyn Exchange>,
     pub rank_tasks: Vec<usize>,
@@ -150,6 +157,7 @@ impl SharedAc {
             actor_norm: p.actor_norm,
             critic_norm: RunningNorm::new(p.critic_dim),
             pending_critic_norm: RunningNorm::new(p.critic_dim),
+            critic_floor: p.critic_floor,
             exchange: p.exchange,
             rank_tasks: p.rank_tasks,
             surgery: p.surgery,
@@ -190,6 +198,14 @@ impl SharedAc {
     /// Makes the pending critic statistics equal to the ones in use (after loading).
     pub fn sync_pending_norms(&mut self) {
         self.pending_critic_norm = self.critic_norm.clone();
+    }
+
+    /// Critic rows `[n, critic_dim]`, normalized (the privileged values' std floored).
+    fn critic_rows(&self, critic_obs: &[f32]) -> Vec<f32> {
+        let mut c = critic_obs.to_vec();
+        self.critic_norm
+            .normalize_floored(&mut c, &self.critic_floor);
+        c
     }
 
     /// The actor part of env rows `[n, env_actor_dim]`, normalized: `[n, actor_dim]`.
@@ -301,8 +317,7 @@ impl ActorCritic for SharedAc {
         }
         self.pending_critic_norm.update(critic_obs);
         let a = self.actor_rows(actor_obs);
-        let mut c = critic_obs.to_vec();
-        self.critic_norm.normalize(&mut c);
+        let c = self.critic_rows(critic_obs);
         let dev = ahc_nn::device();
         let (actor, critics) = self.inference.as_ref().expect("set above");
         let (mean, _) = actor.forward(t2(&a, n, self.actor_dim, &dev));
@@ -319,8 +334,7 @@ impl ActorCritic for SharedAc {
 
     fn values(&mut self, critic_obs: &[f32]) -> Vec<f32> {
         let n = critic_obs.len() / self.critic_dim;
-        let mut c = critic_obs.to_vec();
-        self.critic_norm.normalize(&mut c);
+        let c = self.critic_rows(critic_obs);
         let dev = ahc_nn::device();
         let x = t2(&c, n, self.critic_dim, &dev);
         match &self.inference {
@@ -334,8 +348,7 @@ impl ActorCritic for SharedAc {
         let dev = ahc_nn::autodiff_device();
         let m = mb.advantages.len();
         let a = self.actor_rows(&mb.actor_obs);
-        let mut c = mb.critic_obs.clone();
-        self.critic_norm.normalize(&mut c);
+        let c = self.critic_rows(&mb.critic_obs);
         let actor = self.actor.take().expect("actor present");
         let critics = self.critics.take().expect("critics present");
 
@@ -395,5 +408,75 @@ impl ActorCritic for SharedAc {
         self.actor = Some(actor);
         self.stats.updates += 1;
         stats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ahc_env::obs::PRIVILEGED_DIM;
+    use ahc_env::randomization::RandomizationConfig;
+
+    /// A worker whose critic statistics saw the privileged values at their nominal values only
+    /// (a randomization curriculum at level 0): a first deviation of a randomized value then
+    /// reads as its share of the configured range, not as the normalizer's clip.
+    #[test]
+    fn the_critic_reads_a_first_deviation_of_a_randomized_value_as_a_share_of_its_range() {
+        let net = NetConfig::default();
+        let device = ahc_nn::autodiff_device();
+        let critic_dim = 69 + PRIVILEGED_DIM;
+        let r = RandomizationConfig::default();
+        let build = |floor: Vec<f64>| {
+            SharedAc::new(SharedAcParts {
+                actor: MoeActor::new(&net, 8, 20, &device),
+                actor_norm: RunningNorm::new(8),
+                net: net.clone(),
+                env_actor_dim: 8,
+                critic_dim,
+                critic_floor: floor,
+                groups: 1,
+                exchange: Box::new(ahc_exchange::Local),
+                rank_tasks: vec![0],
+                surgery: Surgery::Off,
+                critic_mode: CriticMode::Behavior,
+                actor_learning_rate: 1e-3,
+                max_grad_norm: 1.0,
+                seed: 1,
+            })
+        };
+        let floor = crate::teacher_ac::privileged_floor(critic_dim, &r);
+        let kd0 = critic_dim - PRIVILEGED_DIM + 21; // the first joint's Kd scale
+        assert!(
+            floor[kd0] > 0.1,
+            "Kd is randomized by default: {}",
+            floor[kd0]
+        );
+        // Statistics of 64 rows with the Kd scale at 1, the rest varied.
+        let mut stats = vec![0.0f32; 64 * critic_dim];
+        for (i, v) in stats.iter_mut().enumerate() {
+            *v = if i % critic_dim == kd0 {
+                1.0
+            } else {
+                (i % 7) as f32
+            };
+        }
+        let mut row = stats[..critic_dim].to_vec();
+        row[kd0] = 1.05;
+        let mut read = Vec::new();
+        let mut eps = 0.0;
+        for f in [floor.clone(), Vec::new()] {
+            let mut ac = build(f);
+            ac.critic_norm.update(&stats);
+            eps = f64::from(ac.critic_norm.epsilon);
+            read.push(ac.critic_rows(&row)[kd0]);
+        }
+        // The normalizer divides by std + epsilon.
+        let share = (0.05 / (floor[kd0] + eps)) as f32;
+        assert!(
+            (read[0] - share).abs() < 0.01,
+            "floored: {} (expected {share})",
+            read[0]
+        );
+        assert!(read[1] >= 4.9, "without the floor the clip: {}", read[1]);
     }
 }
