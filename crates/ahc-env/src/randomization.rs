@@ -1,8 +1,9 @@
 //! Domain randomization: the 12 terms of the paper's table, resampled at every episode, each
 //! switchable and with its range in config; random pushes as an option.
 //!
-//! Where each lands: friction, restitution, base CoM offset, payload and link mass on the env's
-//! own model copy (`ahc_sim::physics`); Kp, Kd, motor strength and actuation offset in its PD
+//! Where each lands: friction, base CoM offset, payload and link mass on the env's own model
+//! copy (`ahc_sim::physics`); restitution in its sim's ground contacts faster than the bounce
+//! threshold (`RobotSim::set_restitution`, `sim.bounce_threshold`); Kp, Kd, motor strength and actuation offset in its PD
 //! controller (per joint); the action delay in its target history; the initial joint angle
 //! scale and offset in its reset state.
 
@@ -268,15 +269,10 @@ impl RandomizationConfig {
         for s in physics.link_mass_scale.iter_mut().skip(1) {
             *s = self.link_mass.sample(rng, 1.0, level);
         }
-        let needs_model_copy = [
-            self.friction,
-            self.restitution,
-            self.com_offset,
-            self.payload,
-            self.link_mass,
-        ]
-        .iter()
-        .any(|u| u.enabled)
+        // Restitution acts in the sim's contacts, not the model (`RobotSim::set_restitution`).
+        let needs_model_copy = [self.friction, self.com_offset, self.payload, self.link_mass]
+            .iter()
+            .any(|u| u.enabled)
             && level > 0.0;
         let per_joint = |u: &Uniform, nominal: f64, rng: &mut dyn rand::RngCore| {
             let mut r = rng;

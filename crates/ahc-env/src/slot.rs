@@ -631,8 +631,12 @@ impl Slot {
     }
 
     /// Gives the sim the model of randomization `r`: its own copy when the physics differ
-    /// from the shared model, else the shared one (not an earlier episode's copy).
+    /// from the shared model, else the shared one (not an earlier episode's copy), and the
+    /// episode's restitution.
     fn install_model(&mut self, sh: &Shared, r: &EpisodeRandomization) {
+        self.sim
+            .set_restitution(r.physics.restitution)
+            .expect("validated restitution range");
         if r.needs_model_copy {
             let m = physics::apply(&sh.g1.model, &sh.g1.layout, &r.physics)
                 .expect("validated physics ranges");

@@ -202,6 +202,12 @@ pub struct SimConfig {
     /// Limit the PD torque to the motors' torque-speed envelope (see `pd.rs`): full torque at
     /// rest, none in the direction of motion at the no-load speed, full braking torque.
     pub torque_speed_limit: bool,
+    /// Normal contact speed [m/s] above which a ground contact takes the episode's restitution
+    /// (`physics::damping_ratio`); slower contacts keep the model's critically damped contact.
+    /// PhysX, the paper's simulator, applies restitution only above its bounce threshold
+    /// (legged_gym sets 0.5 m/s), so a robot standing or stepping slowly does not bounce; 0
+    /// gives every ground contact the restitution.
+    pub bounce_threshold: f64,
     /// Weld the pelvis to the world where it is built (legged_gym's `fix_base_link`): for tests
     /// and gain tuning. Static bodies are then not fused (the pelvis would fuse into the world).
     pub fixed_base: bool,
@@ -246,6 +252,7 @@ impl Default for SimConfig {
             armature: true,
             implicit_damping: true,
             torque_speed_limit: true,
+            bounce_threshold: 0.5,
             fixed_base: false,
             divergence: DivergenceLimits::default(),
         }
@@ -343,6 +350,13 @@ impl SimConfig {
                 "solver_iterations",
                 self.solver_iterations.to_string(),
                 "must be >= 1",
+            );
+        }
+        if !(self.bounce_threshold >= 0.0 && self.bounce_threshold.is_finite()) {
+            return bad(
+                "bounce_threshold",
+                self.bounce_threshold.to_string(),
+                "must be finite and >= 0 m/s",
             );
         }
         if self.ls_iterations < 1 {

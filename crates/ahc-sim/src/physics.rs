@@ -1,16 +1,20 @@
-//! Physical parameters randomized per episode that live in the model (friction, restitution,
-//! base CoM, payload, link masses): applied to a copy of the shared model, which the env then
+//! Physical parameters randomized per episode that live in the model (friction, base CoM,
+//! payload, link masses): applied to a copy of the shared model, which the env then
 //! owns. Gains, motor strength, actuation offset and action delay live in the PD controller and
 //! need no copy (see `pd.rs`, `robot_sim.rs`).
 //!
-//! Restitution: MuJoCo contacts are springs-dampers (`solref = [timeconst, dampratio]`); a
-//! coefficient of restitution `e` maps to the damping ratio of a damped oscillator that keeps a
-//! fraction `e` of its speed over a bounce: `zeta = -ln e / sqrt(pi^2 + ln^2 e)` (e -> 0 gives
-//! zeta = 1, critical damping, MuJoCo's default). The ratio is floored at [`MIN_DAMPING_RATIO`]:
-//! a nearly undamped contact spring blows up at dt 0.005 (measured: with e up to 1, random
-//! actions diverged 18 episodes in 4800 steps; none with the floor), so restitutions above
-//! about 0.44 all map to the floor. MuJoCo's soft contacts cannot bounce elastically; treat this
-//! term as "contact damping randomization" when comparing with PhysX's restitution.
+//! Restitution does not live in the model: MuJoCo contacts are springs-dampers (`solref =
+//! [timeconst, dampratio]`); a coefficient of restitution `e` maps to the damping ratio of a
+//! damped oscillator that keeps a fraction `e` of its speed over a bounce: `zeta = -ln e /
+//! sqrt(pi^2 + ln^2 e)` (e -> 0 gives zeta = 1, critical damping, MuJoCo's default). The ratio
+//! is floored at [`MIN_DAMPING_RATIO`]: a nearly undamped contact spring blows up at dt 0.005
+//! (measured: with e up to 1, random actions diverged 18 episodes in 4800 steps; none with the
+//! floor), so restitutions above about 0.44 all map to the floor. The env's `RobotSim` gives
+//! that ratio to the ground contacts faster than `SimConfig::bounce_threshold` only, as PhysX
+//! applies restitution above its bounce threshold (`RobotSim::set_restitution`); a damping
+//! ratio set on the geoms would make every contact underdamped, a standing foot's included.
+//! MuJoCo's soft contacts cannot bounce elastically; treat this term as "contact damping
+//! randomization" when comparing with PhysX's restitution.
 
 use mujoco_rs::prelude::*;
 
@@ -22,7 +26,8 @@ use crate::layout::Layout;
 pub struct PhysicsParams {
     /// Sliding friction of the soles and the ground.
     pub friction: f64,
-    /// Coefficient of restitution of the ground contacts, in [0, 1).
+    /// Coefficient of restitution of the ground contacts, in [0, 1): not applied to the model
+    /// (see the module doc; the env hands it to `RobotSim::set_restitution`).
     pub restitution: f64,
     /// Offset of the pelvis centre of mass [m], base frame.
     pub com_offset: [f64; 3],
@@ -67,10 +72,8 @@ pub fn apply(base: &MjModel, layout: &Layout, p: &PhysicsParams) -> Result<MjMod
         )));
     }
     let mut m = base.clone();
-    let zeta = damping_ratio(p.restitution);
     for &g in layout.foot_geoms.iter().chain(&layout.ground_geoms) {
         m.geom_friction_mut()[g][0] = p.friction;
-        m.geom_solref_mut()[g][1] = zeta;
     }
     for b in 1..layout.nbody {
         let s = p.link_mass_scale[b];

@@ -72,6 +72,11 @@ pub struct RobotSim {
     delay_substeps: usize,
     /// False: the motors apply no torque (HoST's unactuated start; the robot falls limp).
     actuated: bool,
+    /// Damping ratio of the ground contacts faster than `bounce_threshold` (1: no
+    /// restitution): [`Self::set_restitution`].
+    bounce_zeta: f64,
+    /// `SimConfig::bounce_threshold` [m/s].
+    bounce_threshold: f64,
     state: RobotState,
     warnings: WarningCounts,
     /// Why the last step diverged (the env has been reset since), if it did.
@@ -106,6 +111,8 @@ impl RobotSim {
             history_head: 0,
             delay_substeps: 0,
             actuated: true,
+            bounce_zeta: 1.0,
+            bounce_threshold: cfg.bounce_threshold,
             state: RobotState::new(g1.layout.nbody),
             warnings: WarningCounts::default(),
             last_divergence: None,
@@ -296,6 +303,86 @@ impl RobotSim {
         Ok(())
     }
 
+    /// Sets the ground's coefficient of restitution (the episode's randomization; 0 = none):
+    /// ground contacts whose normal speed exceeds `SimConfig::bounce_threshold` take the
+    /// damping ratio [`crate::physics::damping_ratio`] of it, slower ones stay as the model
+    /// has them. Errors outside [0, 1].
+    pub fn set_restitution(&mut self, restitution: f64) -> Result<(), crate::SimError> {
+        if !(0.0..=1.0).contains(&restitution) {
+            return Err(crate::SimError::Argument(format!(
+                "restitution {restitution} must lie in [0, 1]"
+            )));
+        }
+        self.bounce_zeta = crate::physics::damping_ratio(restitution);
+        Ok(())
+    }
+
+    /// Restitution above the bounce threshold on MuJoCo's soft contacts, for the constraint rows
+    /// the last `mj_step1` (or `mj_forward`) made, before `mj_step2` solves them. MuJoCo's
+    /// reference acceleration of a contact row is `aref = -B v - K I (pos - margin)` with `B =
+    /// 2 / (dmax tc)` and `K = 1 / (dmax^2 tc^2 zeta^2)` from the contact's `solref = [tc, zeta]`;
+    /// a ground contact (one side the world body) whose normal speed `|v_n|` exceeds the
+    /// threshold gets `K` at the episode's `bounce_zeta` instead: its stiffness times `(zeta /
+    /// bounce_zeta)^2`, its damping as it was, so it bounces like a contact of that damping
+    /// ratio. `v_n` is the mean of the contact's pyramid rows' velocities (each pair is `v_n +-
+    /// mu v_t`), or its first row on an elliptic cone. Direct (negative) `solref`s are left.
+    fn apply_restitution(&mut self) {
+        if self.bounce_zeta >= 1.0 {
+            return;
+        }
+        let pyramidal = self.data.model().ffi().opt.cone == MjtCone::mjCONE_PYRAMIDAL as i32;
+        let geom_body = &self.layout.geom_body;
+        let threshold = self.bounce_threshold;
+        let zeta = self.bounce_zeta;
+        // SAFETY: the contact and efc arrays hold `ncon` and `nefc` entries after the
+        // `mj_step1`/`mj_forward` that filled them; every row index below is checked against
+        // `nefc`, and nothing else touches the data meanwhile.
+        unsafe {
+            let d = self.data.ffi_mut();
+            let nefc = d.nefc as usize;
+            for i in 0..d.ncon as usize {
+                let c = &*d.contact.add(i);
+                let (g1, g2) = (c.geom1, c.geom2);
+                if c.exclude != 0 || c.efc_address < 0 || g1 < 0 || g2 < 0 {
+                    continue;
+                }
+                if geom_body[g1 as usize] != 0 && geom_body[g2 as usize] != 0 {
+                    continue;
+                }
+                if !(c.solref[0] > 0.0 && c.solref[1] > 0.0) {
+                    continue;
+                }
+                let dim = c.dim.max(1) as usize;
+                let rows = if dim == 1 {
+                    1
+                } else if pyramidal {
+                    2 * (dim - 1)
+                } else {
+                    dim
+                };
+                let a = c.efc_address as usize;
+                if a + rows > nefc {
+                    continue;
+                }
+                let vel = std::slice::from_raw_parts(d.efc_vel.add(a), rows);
+                let v_n = if pyramidal {
+                    vel.iter().sum::<f64>() / rows as f64
+                } else {
+                    vel[0]
+                };
+                if v_n.abs() <= threshold {
+                    continue;
+                }
+                let stiffer = (c.solref[1] / zeta).powi(2) - 1.0;
+                for j in a..a + rows {
+                    let kbip = std::slice::from_raw_parts(d.efc_KBIP.add(4 * j), 4);
+                    let spring = kbip[0] * kbip[2] * (*d.efc_pos.add(j) - *d.efc_margin.add(j));
+                    *d.efc_aref.add(j) -= spring * stiffer;
+                }
+            }
+        }
+    }
+
     /// Switches the motors on or off. Off, every joint torque is zero (the control still
     /// cancels the model's implicit damper, so the joints are really limp).
     pub fn set_actuated(&mut self, on: bool) {
@@ -357,6 +444,7 @@ impl RobotSim {
             for i in 0..NUM_JOINTS {
                 ctrl[self.layout.actuator[i]] = ctrl_now[i];
             }
+            self.apply_restitution();
             self.data.step2();
             if k + 1 == self.decimation {
                 self.read_contacts();

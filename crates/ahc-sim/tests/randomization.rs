@@ -96,3 +96,116 @@ fn action_delay_delays_the_target_by_whole_substeps() {
     let err = sim.set_delay_substeps(29).unwrap_err().to_string();
     assert!(err.contains("29") && err.contains("28"), "{err}");
 }
+
+/// A robot dropped `drop` m above its standing reset, the PD holding the default pose, for
+/// `steps` policy steps: its state after each step.
+fn drop_trial(sim: &mut RobotSim, drop: f64, steps: usize) -> Vec<ahc_sim::RobotState> {
+    let mut reset = sim.reset_state().clone();
+    reset.base_pos[2] += drop;
+    sim.reset(&reset);
+    (0..steps)
+        .map(|_| {
+            sim.step(&[0.0; NUM_JOINTS]);
+            sim.state().clone()
+        })
+        .collect()
+}
+
+#[test]
+fn restitution_over_a_zero_threshold_is_the_damping_ratio_on_every_ground_contact() {
+    // The sim's per-contact restitution (stiffness at the episode's damping ratio on the rows
+    // MuJoCo made) must move the robot exactly as a model whose geoms carry that ratio.
+    let cfg = SimConfig {
+        bounce_threshold: 0.0,
+        ..SimConfig::default()
+    };
+    let g1 = build_g1(&cfg, Ground::Plane).unwrap();
+    let e = 0.3;
+    let zeta = physics::damping_ratio(e);
+    let mut by_model = RobotSim::new(&g1, &cfg, [0.0; 3]);
+    let mut m = (*g1.model).clone();
+    for s in m.geom_solref_mut() {
+        s[1] = zeta;
+    }
+    by_model.set_model(Arc::new(m));
+    let mut by_contacts = RobotSim::new(&g1, &cfg, [0.0; 3]);
+    by_contacts.set_restitution(e).unwrap();
+    let a = drop_trial(&mut by_model, 0.2, 40);
+    let b = drop_trial(&mut by_contacts, 0.2, 40);
+    let nominal = drop_trial(&mut RobotSim::new(&g1, &cfg, [0.0; 3]), 0.2, 40);
+    let dz = |x: &[ahc_sim::RobotState], y: &[ahc_sim::RobotState]| {
+        x.iter()
+            .zip(y)
+            .map(|(p, q)| (p.base_pos[2] - q.base_pos[2]).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        dz(&a, &b) < 1e-6,
+        "the contacts' restitution and the model's damping ratio differ by {} m",
+        dz(&a, &b)
+    );
+    assert!(
+        dz(&a, &nominal) > 1e-3,
+        "restitution 0.3 moves the base like the nominal contact (within {} m)",
+        dz(&a, &nominal)
+    );
+    assert!(by_contacts.set_restitution(1.5).is_err());
+}
+
+#[test]
+fn restitution_acts_on_impacts_above_the_bounce_threshold_only() {
+    let cfg = SimConfig::default();
+    assert_eq!(
+        cfg.bounce_threshold, 0.5,
+        "legged_gym's PhysX bounce threshold"
+    );
+    let g1 = build_g1(&cfg, Ground::Plane).unwrap();
+    let bouncy = || {
+        let mut s = RobotSim::new(&g1, &cfg, [0.0; 3]);
+        s.set_restitution(1.0).unwrap();
+        s
+    };
+    // Standing (the first 0.8 s: on the default pose's PD alone the robot topples at about
+    // 1.4 s): every contact slower than the threshold, so the trial is the nominal one to the
+    // last bit.
+    let stand = drop_trial(&mut bouncy(), 0.0, 40);
+    let stand_nominal = drop_trial(&mut RobotSim::new(&g1, &cfg, [0.0; 3]), 0.0, 40);
+    assert_eq!(
+        stand.last().unwrap().base_pos,
+        stand_nominal.last().unwrap().base_pos,
+        "a standing robot feels the restitution"
+    );
+    let every = SimConfig {
+        bounce_threshold: 0.0,
+        ..cfg.clone()
+    };
+    let mut all_contacts = RobotSim::new(&g1, &every, [0.0; 3]);
+    all_contacts.set_restitution(1.0).unwrap();
+    assert_ne!(
+        drop_trial(&mut all_contacts, 0.0, 40)
+            .last()
+            .unwrap()
+            .base_pos,
+        stand_nominal.last().unwrap().base_pos,
+        "with no threshold the standing robot's contacts are underdamped"
+    );
+    // A drop of 0.3 m lands at about 2.4 m/s: on the bouncy contact the soles leave the ground
+    // again within the next policy step (a bounce); on the nominal one they stay on it.
+    let on_ground = |s: &ahc_sim::RobotState| s.feet_force[0][2] + s.feet_force[1][2] > 1.0;
+    let after_landing = |t: &[ahc_sim::RobotState]| {
+        let land = t.iter().position(on_ground).expect("the drop lands");
+        on_ground(&t[land + 1])
+    };
+    assert!(
+        !after_landing(&drop_trial(&mut bouncy(), 0.3, 20)),
+        "restitution 1: the soles stay on the ground after landing"
+    );
+    assert!(
+        after_landing(&drop_trial(
+            &mut RobotSim::new(&g1, &cfg, [0.0; 3]),
+            0.3,
+            20
+        )),
+        "nominal contact: the soles bounce off"
+    );
+}
