@@ -33,7 +33,14 @@ pub struct Args {
     eval_envs: usize,
     /// Trained runs shipped with the repository, evaluated and played first (missing ones are
     /// skipped with a note; `--shipped` with no value skips this part).
-    #[arg(long, num_args = 0.., default_values_t = [String::from("policies/walk-teacher")])]
+    #[arg(
+        long,
+        num_args = 0..,
+        default_values_t = [
+            String::from("policies/walk-teacher"),
+            String::from("policies/recover-lineage"),
+        ]
+    )]
     shipped: Vec<String>,
 }
 
