@@ -3,9 +3,9 @@
 //!
 //! Where each lands: friction, base CoM offset, payload and link mass on the env's own model
 //! copy (`ahc_sim::physics`); restitution in its sim's ground contacts faster than the bounce
-//! threshold (`RobotSim::set_restitution`, `sim.bounce_threshold`); Kp, Kd, motor strength and actuation offset in its PD
-//! controller (per joint); the action delay in its target history; the initial joint angle
-//! scale and offset in its reset state.
+//! threshold (`RobotSim::set_restitution`, `sim.bounce_threshold`); Kp, Kd, motor strength and
+//! actuation offset in its PD controller (per joint); the action delay in its target history;
+//! the initial joint angle scale and offset in its reset state.
 
 use ahc_sim::physics::PhysicsParams;
 use ahc_sim::{NUM_JOINTS, layout::Layout};

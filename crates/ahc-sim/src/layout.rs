@@ -114,6 +114,14 @@ impl Layout {
         })
     }
 
+    /// Whether a contact between geoms `geom1` and `geom2` touches the world body (the plane
+    /// or height field): a ground contact, not one of the robot with itself.
+    pub fn touches_ground(&self, geom1: i32, geom2: i32) -> bool {
+        [geom1, geom2]
+            .iter()
+            .any(|&g| g >= 0 && self.geom_body[g as usize] == 0)
+    }
+
     /// Body id by name (slow: for set-up code, not the step loop).
     pub fn body(&self, name: &str) -> Option<usize> {
         self.body_names.iter().position(|n| n == name)

@@ -331,7 +331,7 @@ impl RobotSim {
             return;
         }
         let pyramidal = self.data.model().ffi().opt.cone == MjtCone::mjCONE_PYRAMIDAL as i32;
-        let geom_body = &self.layout.geom_body;
+        let layout = &self.layout;
         let threshold = self.bounce_threshold;
         let zeta = self.bounce_zeta;
         // SAFETY: the contact and efc arrays hold `ncon` and `nefc` entries after the
@@ -342,11 +342,7 @@ impl RobotSim {
             let nefc = d.nefc as usize;
             for i in 0..d.ncon as usize {
                 let c = &*d.contact.add(i);
-                let (g1, g2) = (c.geom1, c.geom2);
-                if c.exclude != 0 || c.efc_address < 0 || g1 < 0 || g2 < 0 {
-                    continue;
-                }
-                if geom_body[g1 as usize] != 0 && geom_body[g2 as usize] != 0 {
+                if c.exclude != 0 || c.efc_address < 0 || !layout.touches_ground(c.geom1, c.geom2) {
                     continue;
                 }
                 if !(c.solref[0] > 0.0 && c.solref[1] > 0.0) {
@@ -478,10 +474,7 @@ impl RobotSim {
         self.data
             .contact()
             .iter()
-            .filter(|c| {
-                self.layout.geom_body[c.geom1 as usize] == 0
-                    || self.layout.geom_body[c.geom2 as usize] == 0
-            })
+            .filter(|c| self.layout.touches_ground(c.geom1, c.geom2))
             .map(|c| c.dist)
             .fold(0.0, f64::min)
     }

@@ -445,7 +445,14 @@ mod tests {
             })
         };
         let floor = crate::teacher_ac::privileged_floor(critic_dim, &r);
-        let kd0 = critic_dim - PRIVILEGED_DIM + 21; // the first joint's Kd scale
+        // The first joint's Kd scale: its offset in the privileged layout, after the
+        // proprioception.
+        let kd0 = critic_dim - PRIVILEGED_DIM
+            + ahc_env::obs::PRIVILEGED_LAYOUT
+                .iter()
+                .take_while(|(name, _)| *name != "kd_scale")
+                .map(|(_, n)| n)
+                .sum::<usize>();
         assert!(
             floor[kd0] > 0.1,
             "Kd is randomized by default: {}",
