@@ -25,7 +25,9 @@
 //! nothing; `+blind` after it (`fallen+rand=kd@1+blind`) hands the policy the nominal robot's
 //! privileged values (friction, Kp and Kd scales, payload, CoM shift) instead of the drawn ones:
 //! the physics randomized, the teacher's inputs not. `+lift` last (`fallen+lift`) keeps the training's lift force at its initial value
-//! (each env's force moves only on its resets, which a probe has none of).
+//! (each env's force moves only on its resets, which a probe has none of). `+eval` after all
+//! (`fallen+eval`) runs the same env in the evaluation scene's plane patch (a height field)
+//! instead of the training's plane.
 //! BALANCE, a second teacher run, hands each env over to it while the robot stands (pelvis
 //! uprightness >= 0.9 and RMS leg deviation from the default pose <= LEGS rad) and back to
 //! RUN once the uprightness drops below 0.7 or the base below 0.5 m: a two-behaviour switch
@@ -66,6 +68,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
         .collect::<Result<_, String>>()?;
     let start = args.get(3).map_or("fallen", String::as_str);
+    let (start, eval_scene) = match start.strip_suffix("+eval") {
+        Some(s) => (s, true),
+        None => (start, false),
+    };
     let (start, lift) = match start.strip_suffix("+lift") {
         Some(s) => (s, true),
         None => (start, false),
@@ -160,6 +166,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None
     };
     cfg.recover.force_curriculum.enabled &= lift;
+    if eval_scene {
+        // The eval scene takes its ranges as configured (`+rand` levels are not for it).
+        if randomize.is_some() || lift {
+            return Err("START: +eval goes with neither +rand nor +lift".into());
+        }
+        cfg.randomization.curriculum.enabled = false;
+        cfg.scene = ahc_env::SceneKind::Eval;
+        cfg.eval = Some(ahc_env::EvalSceneConfig {
+            patch: ahc_terrain::TerrainKind::Flat,
+            task: ahc_terrain::EvalTask::Recovery,
+            ..Default::default()
+        });
+    }
     let steps = (cfg.recover.episode_length / cfg.sim.policy_dt()).round() as usize;
     let std: Vec<f32> = policy.log_std().iter().map(|v| v.exp()).collect();
     let balance_std: Vec<f32> = match &balance {
