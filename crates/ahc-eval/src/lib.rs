@@ -26,6 +26,6 @@ pub mod runner;
 pub use config::EvalConfig;
 pub use error::EvalError;
 pub use policy::{EvalPolicy, PolicyInput, ZeroPolicy};
-pub use report::{EvalReport, PatchResult, compare_markdown};
+pub use report::{EvalReport, PatchResult, compare_markdown, wilson_interval};
 pub use rules::{Judge, Outcome, Trial};
 pub use runner::{PatchRun, run_locomotion, run_recovery, run_table};

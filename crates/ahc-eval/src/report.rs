@@ -69,6 +69,27 @@ impl PatchResult {
     pub fn success_percent(&self) -> f64 {
         100.0 * self.success_rate
     }
+
+    /// The 95 % Wilson score interval `[lo, hi]` of the success rate: what the trials allow the
+    /// policy's true rate to be (250 trials at 0.5: about +-0.06; `[0, 1]` with no trials).
+    pub fn success_interval(&self) -> [f64; 2] {
+        wilson_interval(self.successes, self.trials, 1.96)
+    }
+}
+
+/// The Wilson score interval of `successes` in `trials` at `z` standard deviations (1.96: 95 %),
+/// clamped to [0, 1]; `[0, 1]` for no trials.
+pub fn wilson_interval(successes: usize, trials: usize, z: f64) -> [f64; 2] {
+    if trials == 0 {
+        return [0.0, 1.0];
+    }
+    let n = trials as f64;
+    let p = successes as f64 / n;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / n;
+    let centre = (p + z2 / (2.0 * n)) / denom;
+    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denom;
+    [(centre - half).max(0.0), (centre + half).min(1.0)]
 }
 
 /// One policy's evaluation.
@@ -103,6 +124,14 @@ impl EvalReport {
     /// Table 1's row of this report, then the per-patch details (trials, outcomes, times).
     pub fn to_markdown(&self) -> String {
         let mut out = table(&[self.row()]);
+        out.push_str(&self.details_markdown());
+        out
+    }
+
+    /// The per-patch details under a report's Table 1 row: trials, successes, the success
+    /// rate's 95 % interval, distance, mean time and outcomes per task and patch.
+    pub fn details_markdown(&self) -> String {
+        let mut out = String::new();
         let _ = writeln!(
             out,
             "\n{} trials per patch and task (seed {}), {}, {:.0} s wall clock.\n",
@@ -115,8 +144,8 @@ impl EvalReport {
             },
             self.wall_seconds
         );
-        out.push_str("| task | patch | trials | successes | Succ. | Dist. [m] | mean time [s] | outcomes |\n");
-        out.push_str("|---|---|---|---|---|---|---|---|\n");
+        out.push_str("| task | patch | trials | successes | Succ. | 95 % interval | Dist. [m] | mean time [s] | outcomes |\n");
+        out.push_str("|---|---|---|---|---|---|---|---|---|\n");
         for (task, results) in [
             ("locomotion", &self.locomotion),
             ("recovery", &self.recovery),
@@ -124,9 +153,10 @@ impl EvalReport {
             for r in results {
                 let outcomes: Vec<String> =
                     r.outcomes.iter().map(|(k, v)| format!("{k} {v}")).collect();
+                let [lo, hi] = r.success_interval();
                 let _ = writeln!(
                     out,
-                    "| {task} | {} | {} | {} | {:.3} | {} | {:.2} | {} |",
+                    "| {task} | {} | {} | {} | {:.3} | {lo:.3}-{hi:.3} | {} | {:.2} | {} |",
                     column_name(r.terrain),
                     r.trials,
                     r.successes,
@@ -306,8 +336,29 @@ mod tests {
             "| student | 0.500 | 5.000 | - | - | 0.333 | 4.000 | - | - | - | 0.500 | - | - |"
         );
         assert!(md.contains(
-            "| recovery | Slope | 2 | 1 | 0.500 | - | 10.00 | never_stood 1, success 1 |"
+            "| recovery | Slope | 2 | 1 | 0.500 | 0.095-0.905 | - | 10.00 | never_stood 1, success 1 |"
         ));
+    }
+
+    #[test]
+    fn wilson_interval_matches_hand_computed_values() {
+        // 1 of 2: centre 0.5, half-width 1.96 sqrt(0.125 + 0.4802) / 2.9208 = 0.5221.
+        let [lo, hi] = wilson_interval(1, 2, 1.96);
+        assert!(
+            (lo - 0.0945).abs() < 1e-3 && (hi - 0.9055).abs() < 1e-3,
+            "{lo} {hi}"
+        );
+        // No success in 10 trials still allows up to 0.278; all 10 down to 0.722.
+        let [lo, hi] = wilson_interval(0, 10, 1.96);
+        assert!(lo == 0.0 && (hi - 0.2775).abs() < 1e-3, "{lo} {hi}");
+        let [lo, hi] = wilson_interval(10, 10, 1.96);
+        assert!((lo - 0.7225).abs() < 1e-3 && hi == 1.0, "{lo} {hi}");
+        // 125 of 250: about +-0.06; the interval narrows with more trials.
+        let [lo, hi] = wilson_interval(125, 250, 1.96);
+        assert!((hi - lo - 0.123).abs() < 2e-3, "{lo} {hi}");
+        let [lo4, hi4] = wilson_interval(500, 1000, 1.96);
+        assert!(hi4 - lo4 < 0.5 * (hi - lo) + 1e-3);
+        assert_eq!(wilson_interval(0, 0, 1.96), [0.0, 1.0]);
     }
 
     #[test]

@@ -88,7 +88,11 @@ pub fn run(a: Args) -> Result<()> {
     }
     let out = a.out.unwrap_or_else(|| a.policy.join("eval"));
     std::fs::create_dir_all(&out).map_err(|e| anyhow!("{}: {e}", out.display()))?;
-    let md = compare_markdown(&reports);
+    let mut md = compare_markdown(&reports);
+    for r in &reports {
+        md.push_str(&format!("\n### {}\n", r.policy));
+        md.push_str(&r.details_markdown());
+    }
     let json = serde_json::to_string_pretty(
         &reports
             .iter()
