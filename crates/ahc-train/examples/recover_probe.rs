@@ -5,7 +5,8 @@
 //! per factor: the share of episodes whose head stood above 1 m at the end, the share whose
 //! head ever reached 1 m, the share that fell (base below 0.5 m) after reaching it, the mean
 //! number of such falls per episode (the rule re-arms when the head is up again), the share
-//! that succeeded by the evaluation's rule (up at the end, never fallen after reaching 1 m),
+//! that succeeded by the evaluation's rule (up at the end, never fallen after reaching 1 m;
+//! its 95 % Wilson interval on the next line: 256 envs pin a rate near 0.5 to about +-0.06),
 //! the mean final head height, and the mean seconds from first reaching 1 m to the first fall
 //! (to the end without one). Then, of the episodes that end with the head below 1 m, how many
 //! end with the pelvis upright (uprightness >= 0.9: sitting or kneeling), and their mean
@@ -333,6 +334,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             head.iter().map(|h| f64::from(*h)).sum::<f64>() / envs as f64,
             up_steps.iter().sum::<usize>() as f64 * cfg.sim.policy_dt() / envs as f64
         );
+        let [lo, hi] = ahc_eval::wilson_interval(success, envs, 1.96);
+        println!("        success: 95 % interval {lo:.3}-{hi:.3} (Wilson, {envs} envs)");
         if !arrival.is_empty() {
             let m = |k: usize| arrival.iter().map(|a| a[k]).sum::<f64>() / arrival.len() as f64;
             println!(
