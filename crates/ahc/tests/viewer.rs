@@ -225,6 +225,27 @@ fn press_and_wait(display: &str, key: &str, done: impl Fn() -> bool) -> bool {
 #[test]
 fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
     let (_xvfb, display) = start_xvfb(1);
+    // Each viewer run leaves room for two or three pushes inside the trial's 20 s of
+    // simulated time (at 0.6-0.9 x real time); a run whose pushes all failed ends `time_out`
+    // and a fresh run tries again.
+    // Undisturbed, this walker reaches the protocol's 20 s time-out (`time_out`; measured with
+    // the perturbation left out of the trial): a `terminated` trial is the push's doing.
+    let mut ends = Vec::new();
+    for _ in 0..3 {
+        let over = push_in_a_fresh_viewer(&display);
+        let pushed_over = over.contains("terminated");
+        ends.push(over);
+        if pushed_over {
+            return;
+        }
+    }
+    panic!("no push ended a trial in 3 viewer runs: {ends:?}");
+}
+
+/// One `ahc play --view` run on `display`: follows the robot (`]`), pauses (space), selects
+/// the chest and pulls it sideways (Ctrl + Alt drag) until the trial ends; returns its
+/// "trial over:" line.
+fn push_in_a_fresh_viewer(display: &str) -> String {
     let mut play = play_in_viewer(&display, "60", "0");
     let stderr = BufReader::new(play.0.stderr.take().unwrap());
     let (tx, rx) = std::sync::mpsc::channel();
@@ -255,12 +276,26 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
         "space did not pause the trial"
     );
     // Select the chest while the trial is paused (simulated time stands still, so a slow
-    // machine spends none of the trial's 20 s on it), resume, then pull the chest sideways and
-    // hold it there for 2 s. The viewer times a double click (250 ms) when it handles the
-    // events, once per frame: on a loaded machine a frame can fall between the two clicks, so
-    // a push that ends nothing is tried again from a new pause and a new selection.
+    // machine spends none of the trial's 20 s on it), resume, then pull the chest sideways by
+    // 600 px and hold it there for 3 s (on a fresh VM a 300 px pull held for 2 s leaned the
+    // walker without felling it in all 21 pushes of 7 viewer runs, the selection shown by the
+    // viewer's red pull line; 600 px for 3 s felled it at the first push). The viewer times a
+    // double click (250 ms) when it handles the events, once per frame: on a loaded machine a
+    // frame can fall between the two clicks, so a push that ends nothing is tried again from a
+    // new pause and a new selection.
     let mut over = None;
     for attempt in 0..3 {
+        // The trial may have reached its time-out during the last attempt's wait.
+        while over.is_none() {
+            match rx.try_recv() {
+                Ok(l) if l.starts_with("trial over:") => over = Some(l),
+                Ok(_) => {}
+                Err(_) => break,
+            }
+        }
+        if over.is_some() {
+            break;
+        }
         if attempt > 0 {
             assert!(
                 press_and_wait(&display, "space", || panel_still(&display)),
@@ -278,11 +313,11 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
             &display,
             &["keydown", "ctrl", "keydown", "alt", "mousedown", "1"],
         );
-        for _ in 0..20 {
-            xdotool(&display, &["mousemove_relative", "--", "15", "0"]);
+        for _ in 0..30 {
+            xdotool(&display, &["mousemove_relative", "--", "20", "0"]);
             std::thread::sleep(Duration::from_millis(50));
         }
-        std::thread::sleep(Duration::from_secs(2));
+        std::thread::sleep(Duration::from_secs(3));
         xdotool(&display, &["mouseup", "1", "keyup", "alt", "keyup", "ctrl"]);
         let t0 = Instant::now();
         while over.is_none() && t0.elapsed() < Duration::from_secs(4) {
@@ -295,8 +330,15 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
             break;
         }
     }
-    // Undisturbed, this walker reaches the protocol's 20 s time-out (`time_out`; measured
-    // with the perturbation left out of the trial): the push ended the trial.
-    let over = over.expect("no push ended the trial");
-    assert!(over.contains("terminated"), "{over}");
+    if let Some(over) = over {
+        return over;
+    }
+    // Three pushes and the trial still runs: wait for its end (the 20 s time-out).
+    loop {
+        match rx.recv_timeout(Duration::from_secs(60)) {
+            Ok(l) if l.starts_with("trial over:") => return l,
+            Ok(_) => {}
+            Err(e) => panic!("the viewer's trial did not end: {e}"),
+        }
+    }
 }
