@@ -278,7 +278,7 @@ fn push_in_a_fresh_viewer(display: &str) -> String {
     // Select the chest while the trial is paused (simulated time stands still, so a slow
     // machine spends none of the trial's 20 s on it), resume, then pull the chest sideways by
     // 600 px and hold it there for 3 s (on a fresh VM a 300 px pull held for 2 s leaned the
-    // walker without felling it in all 21 pushes of 7 viewer runs, the selection shown by the
+    // walker without felling it in all 33 pushes of 11 viewer runs, the selection shown by the
     // viewer's red pull line; 600 px for 3 s felled it at the first push). The viewer times a
     // double click (250 ms) when it handles the events, once per frame: on a loaded machine a
     // frame can fall between the two clicks, so a push that ends nothing is tried again from a
