@@ -246,7 +246,7 @@ fn keys_and_the_mouse_follow_pause_and_push_the_robot() {
 /// the chest and pulls it sideways (Ctrl + Alt drag) until the trial ends; returns its
 /// "trial over:" line.
 fn push_in_a_fresh_viewer(display: &str) -> String {
-    let mut play = play_in_viewer(&display, "60", "0");
+    let mut play = play_in_viewer(display, "60", "0");
     let stderr = BufReader::new(play.0.stderr.take().unwrap());
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
@@ -256,23 +256,23 @@ fn push_in_a_fresh_viewer(display: &str) -> String {
             }
         }
     });
-    let wid = xdotool(&display, &["search", "--sync", "--name", "ahc play"]);
+    let wid = xdotool(display, &["search", "--sync", "--name", "ahc play"]);
     let wid = wid.lines().next().expect("the viewer's window").to_string();
     std::thread::sleep(Duration::from_secs(1));
     // No window manager under Xvfb: give the window the keyboard focus by hand.
-    xdotool(&display, &["windowfocus", "--sync", &wid]);
-    xdotool(&display, &["mousemove", "640", "400"]);
+    xdotool(display, &["windowfocus", "--sync", &wid]);
+    xdotool(display, &["mousemove", "640", "400"]);
     std::thread::sleep(Duration::from_millis(500));
     // The follow camera keeps the chest at (640, 250) of the window: wait until it is there
     // (measured: grey at 145-156 of 255 there in the follow view; sky or a dark floor in the
     // free view).
-    let chest = || grey_share(&grab(&display, "crop=40:40:620:230"), 0, 40, 120) > 0.5;
+    let chest = || grey_share(&grab(display, "crop=40:40:620:230"), 0, 40, 120) > 0.5;
     assert!(
-        press_and_wait(&display, "bracketright", chest),
+        press_and_wait(display, "bracketright", chest),
         "] did not switch to the follow camera"
     );
     assert!(
-        press_and_wait(&display, "space", || panel_still(&display)),
+        press_and_wait(display, "space", || panel_still(display)),
         "space did not pause the trial"
     );
     // Select the chest while the trial is paused (simulated time stands still, so a slow
@@ -283,62 +283,51 @@ fn push_in_a_fresh_viewer(display: &str) -> String {
     // double click (250 ms) when it handles the events, once per frame: on a loaded machine a
     // frame can fall between the two clicks, so a push that ends nothing is tried again from a
     // new pause and a new selection.
-    let mut over = None;
     for attempt in 0..3 {
         // The trial may have reached its time-out during the last attempt's wait.
-        while over.is_none() {
-            match rx.try_recv() {
-                Ok(l) if l.starts_with("trial over:") => over = Some(l),
-                Ok(_) => {}
-                Err(_) => break,
-            }
-        }
-        if over.is_some() {
-            break;
+        if let Some(over) = trial_over(&rx, Duration::ZERO) {
+            return over;
         }
         if attempt > 0 {
             assert!(
-                press_and_wait(&display, "space", || panel_still(&display)),
+                press_and_wait(display, "space", || panel_still(display)),
                 "space did not pause the trial again"
             );
         }
-        xdotool(&display, &["mousemove", "640", "250"]);
-        xdotool(&display, &["click", "--repeat", "2", "--delay", "60", "1"]);
+        xdotool(display, &["mousemove", "640", "250"]);
+        xdotool(display, &["click", "--repeat", "2", "--delay", "60", "1"]);
         std::thread::sleep(Duration::from_millis(500));
         assert!(
-            press_and_wait(&display, "space", || !panel_still(&display)),
+            press_and_wait(display, "space", || !panel_still(display)),
             "space did not resume the trial"
         );
         xdotool(
-            &display,
+            display,
             &["keydown", "ctrl", "keydown", "alt", "mousedown", "1"],
         );
         for _ in 0..30 {
-            xdotool(&display, &["mousemove_relative", "--", "20", "0"]);
+            xdotool(display, &["mousemove_relative", "--", "20", "0"]);
             std::thread::sleep(Duration::from_millis(50));
         }
         std::thread::sleep(Duration::from_secs(3));
-        xdotool(&display, &["mouseup", "1", "keyup", "alt", "keyup", "ctrl"]);
-        let t0 = Instant::now();
-        while over.is_none() && t0.elapsed() < Duration::from_secs(4) {
-            over = rx
-                .recv_timeout(Duration::from_secs(1))
-                .ok()
-                .filter(|l| l.starts_with("trial over:"));
+        xdotool(display, &["mouseup", "1", "keyup", "alt", "keyup", "ctrl"]);
+        if let Some(over) = trial_over(&rx, Duration::from_secs(4)) {
+            return over;
         }
-        if over.is_some() {
-            break;
-        }
-    }
-    if let Some(over) = over {
-        return over;
     }
     // Three pushes and the trial still runs: wait for its end (the 20 s time-out).
+    trial_over(&rx, Duration::from_secs(60)).expect("the viewer's trial did not end")
+}
+
+/// The first "trial over:" line the viewer prints within `within` (the lines before it are
+/// skipped); `None` when it prints none by then or has exited.
+fn trial_over(rx: &std::sync::mpsc::Receiver<String>, within: Duration) -> Option<String> {
+    let end = Instant::now() + within;
     loop {
-        match rx.recv_timeout(Duration::from_secs(60)) {
-            Ok(l) if l.starts_with("trial over:") => return l,
+        match rx.recv_timeout(end.saturating_duration_since(Instant::now())) {
+            Ok(l) if l.starts_with("trial over:") => return Some(l),
             Ok(_) => {}
-            Err(e) => panic!("the viewer's trial did not end: {e}"),
+            Err(_) => return None,
         }
     }
 }
