@@ -7,7 +7,7 @@
 //! - [`eval_scene`]: [`EvalSceneConfig`], the paper's evaluation patches as a scene (one
 //!   episode per env, forward speed command fixed per episode).
 //! - [`obs`]: the 69-dim proprioception and the privileged observation; [`history`]: the
-//!   10-step history.
+//!   10-step history; [`mirror`]: their left-right mirror image and the action's.
 //! - [`command`]: velocity commands; [`randomization`]: the paper's 12 randomization terms;
 //!   [`level_curriculum`]: the success-driven level both the randomization curriculum and the
 //!   clip starts' phase curriculum move.
@@ -22,6 +22,7 @@ pub mod error;
 pub mod eval_scene;
 pub mod history;
 pub mod level_curriculum;
+pub mod mirror;
 pub mod obs;
 pub mod randomization;
 pub mod slot;

@@ -28,4 +28,9 @@ pub trait VecEnvironment {
     fn rewards(&self) -> &[f32];
     fn terminated(&self) -> &[bool];
     fn truncated(&self) -> &[bool];
+    /// The left-right mirror maps of the actor rows, critic rows and actions, for
+    /// `ppo.symmetry` ([`crate::mirror`]); `None` (the default): the task has none.
+    fn mirror(&self) -> Option<crate::mirror::Mirror> {
+        None
+    }
 }

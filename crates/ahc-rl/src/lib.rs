@@ -6,6 +6,7 @@
 //! - [`storage`]: the rollout buffer of one PPO iteration, `[T, N, ...]`.
 //! - [`gae`]: generalized advantage estimation per reward group, time-outs bootstrapped.
 //! - [`advantage`]: the multi-critic advantage `A = sum_i w_i (A_i - mean_i) / std_i`.
+//! - [`mirror`]: symmetry augmentation: each minibatch with its left-right mirror image.
 //! - [`ppo`]: the PPO driver over any [`ppo::ActorCritic`] (rollout, GAE, minibatches, adaptive lr).
 //! - [`pcgrad`]: gradient surgery between the walk and recovery gradients (Yu et al. 2020; the
 //!   paper's one-sided random variant and the symmetric one).
@@ -13,6 +14,7 @@
 pub mod advantage;
 pub mod env;
 pub mod gae;
+pub mod mirror;
 pub mod pcgrad;
 pub mod ppo;
 pub mod storage;

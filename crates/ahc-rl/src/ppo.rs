@@ -10,6 +10,7 @@ use rand::seq::SliceRandom;
 use crate::advantage;
 use crate::env::VecEnvironment;
 use crate::gae::gae;
+use crate::mirror::Mirror;
 use crate::storage::{RolloutStorage, Transition};
 
 /// The paper's PPO settings (appendix B) and rsl_rl's defaults where the paper is silent.
@@ -56,6 +57,10 @@ pub struct PpoConfig {
     pub max_kl: f64,
     /// Weight of each reward group in the multi-critic advantage (empty: all 1).
     pub group_weights: Vec<f32>,
+    /// Symmetry augmentation: every minibatch row is followed by its left-right mirror image
+    /// ([`crate::mirror`]; the env supplies the maps, `VecEnvironment::mirror`). Twice the
+    /// rows per update, so about twice the update's time.
+    pub symmetry: bool,
 }
 
 impl Default for PpoConfig {
@@ -76,6 +81,7 @@ impl Default for PpoConfig {
             desired_kl: 0.01,
             max_kl: 0.0,
             group_weights: Vec::new(),
+            symmetry: false,
         }
     }
 }
@@ -128,6 +134,9 @@ pub struct Minibatch {
     pub returns: Vec<f32>,
     /// Values at collection `[M, G]` (for the clipped value loss).
     pub old_values: Vec<f32>,
+    /// Weight of each row in the update's KL `[M]`; empty: all 1 (0 on the mirror images of
+    /// [`crate::mirror::Mirror::augment`]).
+    pub kl_weight: Vec<f32>,
 }
 
 impl Minibatch {
@@ -147,6 +156,7 @@ impl Minibatch {
             advantages: cut(&self.advantages),
             returns: cut(&self.returns),
             old_values: cut(&self.old_values),
+            kl_weight: cut(&self.kl_weight),
         }
     }
 }
@@ -213,6 +223,8 @@ pub struct Ppo {
     pub cfg: PpoConfig,
     pub learning_rate: f64,
     storage: RolloutStorage,
+    /// The env's mirror maps when `cfg.symmetry` (validated against its widths).
+    mirror: Option<Result<Mirror, String>>,
     /// The step's actor and critic observations (`[N, D]`), reused: no allocation per step.
     actor_obs: Vec<f32>,
     critic_obs: Vec<f32>,
@@ -228,10 +240,19 @@ impl Ppo {
             env.action_dim(),
             env.group_names().len(),
         );
+        let mirror = cfg.symmetry.then(|| {
+            let m = env.mirror().ok_or_else(|| {
+                "ppo.symmetry = true, but this environment has no mirror maps".to_string()
+            })?;
+            m.validate(env.actor_obs_dim(), env.critic_obs_dim(), env.action_dim())
+                .map_err(|e| format!("ppo.symmetry: {e}"))?;
+            Ok(m)
+        });
         Self {
             learning_rate: cfg.learning_rate,
             cfg,
             storage,
+            mirror,
             actor_obs: Vec::new(),
             critic_obs: Vec::new(),
         }
@@ -244,6 +265,11 @@ impl Ppo {
         ac: &mut dyn ActorCritic,
         rng: &mut dyn rand::RngCore,
     ) -> Result<IterationStats, String> {
+        let mirror = match &self.mirror {
+            Some(Err(e)) => return Err(e.clone()),
+            Some(Ok(m)) => Some(m.clone()),
+            None => None,
+        };
         let t0 = std::time::Instant::now();
         let (n, g) = (env.num_envs(), env.group_names().len());
         self.storage.clear();
@@ -343,7 +369,10 @@ impl Ppo {
             idx.shuffle(rng);
             for m in 0..self.cfg.minibatches {
                 let ids = &idx[m * mb_size..(m + 1) * mb_size];
-                let mb = self.minibatch(ids, &adv, &returns);
+                let mut mb = self.minibatch(ids, &adv, &returns);
+                if let Some(m) = &mirror {
+                    mb = m.augment(&mb);
+                }
                 let u = ac.update(&mb, &self.cfg, self.learning_rate);
                 lr_sum += self.learning_rate;
                 lr_min = lr_min.min(self.learning_rate);
@@ -414,6 +443,7 @@ impl Ppo {
             advantages: rows(adv, 1),
             returns: rows(returns, s.groups),
             old_values: rows(&s.values, s.groups),
+            kl_weight: Vec::new(),
         }
     }
 }

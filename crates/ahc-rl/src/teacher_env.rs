@@ -126,6 +126,14 @@ impl VecEnvironment for TeacherEnv {
     fn truncated(&self) -> &[bool] {
         &self.env.truncated
     }
+    fn mirror(&self) -> Option<crate::mirror::Mirror> {
+        use ahc_env::mirror::{action_mirror, rows_mirror};
+        Some(crate::mirror::Mirror {
+            actor_obs: rows_mirror(self.env.history_len() + 1, true),
+            critic_obs: rows_mirror(1, true),
+            actions: action_mirror(),
+        })
+    }
 }
 
 #[cfg(test)]
@@ -149,5 +157,59 @@ mod tests {
         assert_eq!(&row[690..759], &t.env.obs[69..138]);
         assert_eq!(&row[759..], &t.env.privileged[51..102]);
         assert_eq!(&t.critic_obs()[120..189], &t.env.obs[69..138]);
+    }
+
+    /// The mirror maps against MuJoCo: two G1s start in the (mirror-symmetric) default pose
+    /// on the plane, no randomization, no noise, zero command; robot 1 gets the mirror image
+    /// of robot 0's actions. Each of robot 1's actor and critic rows must then be the mirror
+    /// image of robot 0's: a wrong partner, a wrong sign or a wrong slot breaks it. Measured:
+    /// the rows agree to 3e-4 after one and two policy steps and 5e-3 after three, where a row
+    /// differs from its own image by 1.4-1.6; later the two motions drift apart (0.08 after
+    /// nine steps: the model's left and right links are not exact mirror images and contacts
+    /// are solved in their own order), so the check stops at three.
+    #[test]
+    fn mirrored_actions_give_mirrored_observations() {
+        let mut cfg = EnvConfig::for_task(ahc_env::TaskKind::Walk);
+        cfg.randomization.set_all(false);
+        cfg.obs_noise.enabled = false;
+        cfg.command = ahc_env::command::CommandConfig::zero();
+        cfg.random_initial_episode_length = false;
+        let mut t = TeacherEnv::new(VecEnv::new(cfg, 2, 1, 3).unwrap());
+        let m = t.mirror().unwrap();
+        m.validate(t.actor_obs_dim(), t.critic_obs_dim(), t.action_dim())
+            .unwrap();
+        let image = |map: &crate::mirror::Entries, row: &[f32]| -> Vec<f32> {
+            map.iter().map(|&(j, s)| s * row[j]).collect()
+        };
+        let gap = |x: &[f32], y: &[f32]| {
+            x.iter()
+                .zip(y)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0f32, f32::max)
+        };
+        let (a, ad, cd) = (t.action_dim(), t.actor_obs_dim(), t.critic_obs_dim());
+        for step in 0..3 {
+            // An asymmetric motion: every joint on its own phase.
+            let mine: Vec<f32> = (0..a)
+                .map(|k| 0.8 * (0.3 * step as f32 + k as f32).sin())
+                .collect();
+            let mut actions = mine.clone();
+            actions.extend(image(&m.actions, &mine));
+            t.step(&actions).unwrap();
+            let (a0, a1) = (&t.actor_obs()[..ad], &t.actor_obs()[ad..2 * ad]);
+            let (c0, c1) = (&t.critic_obs()[..cd], &t.critic_obs()[cd..2 * cd]);
+            assert!(
+                gap(a0, &image(&m.actor_obs, a0)) > 1.0,
+                "the motion is asymmetric, so the test can tell a mirror from the identity"
+            );
+            let (ga, gc) = (
+                gap(a1, &image(&m.actor_obs, a0)),
+                gap(c1, &image(&m.critic_obs, c0)),
+            );
+            assert!(
+                ga < 1e-2 && gc < 1e-2,
+                "step {step}: actor rows differ from the mirror image by {ga}, critic rows by {gc}"
+            );
+        }
     }
 }

@@ -242,6 +242,7 @@ fn positive_advantage_raises_the_probability_of_the_action() {
         advantages: vec![1.0],
         returns: vec![0.0],
         old_values: vec![0.0],
+        kl_weight: Vec::new(),
     };
     ac.update(&mb, &PpoConfig::default(), 1e-2);
     assert!(ac.p[0] > 0.0 && ac.p[8] > 0.0);
@@ -324,6 +325,36 @@ fn ppo_solves_a_contextual_bandit() {
     assert!(
         (ac.p[8] - 0.5).abs() < 0.1 && (ac.p[9] + 0.3).abs() < 0.1 && (ac.p[0] - 1.0).abs() < 0.2
     );
+}
+
+/// `ppo.symmetry` on an env without mirror maps is an error that names the key, at the first
+/// iteration, before anything is collected.
+#[test]
+fn symmetry_without_mirror_maps_is_an_error() {
+    let mut env = Bandit {
+        obs: vec![0.0; 16 * D],
+        rewards: vec![0.0; 16],
+        t: vec![false; 16],
+        u: vec![false; 16],
+        k: 0,
+    };
+    let mut ac = LinearAc::new();
+    let before = ac.p.clone();
+    let cfg = PpoConfig {
+        symmetry: true,
+        ..PpoConfig::default()
+    };
+    let mut ppo = Ppo::new(cfg, &env);
+    let e = ppo
+        .iteration(&mut env, &mut ac, &mut Pcg64Mcg::seed_from_u64(5))
+        .err()
+        .expect("an error");
+    assert!(
+        e.contains("ppo.symmetry") && e.contains("no mirror maps"),
+        "{e}"
+    );
+    assert_eq!(ac.p, before, "nothing was learned");
+    assert_eq!(env.k, 0, "nothing was collected");
 }
 
 /// `max_kl` (issue 13): with a rate far too high every minibatch step moves the policy a lot;

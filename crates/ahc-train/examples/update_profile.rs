@@ -45,6 +45,7 @@ fn main() {
         advantages: rand_vec(rows),
         returns: rand_vec(rows * groups),
         old_values: rand_vec(rows * groups),
+        kl_weight: Vec::new(),
     };
     let cfg = PpoConfig::default();
     let _ = ac.update(&mb, &cfg, 1e-4); // warm-up

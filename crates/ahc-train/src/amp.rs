@@ -446,6 +446,9 @@ impl VecEnvironment for AmpEnv {
     fn truncated(&self) -> &[bool] {
         self.inner.truncated()
     }
+    fn mirror(&self) -> Option<ahc_rl::mirror::Mirror> {
+        self.inner.mirror()
+    }
 }
 
 #[cfg(test)]

@@ -4,7 +4,8 @@
 //! # Loss (per minibatch, `M` samples, `G` critics)
 //! `ratio = exp(log pi(a) - log pi_old(a))`,
 //! `L = -mean(min(ratio A, clip(ratio, 1 -+ eps) A)) + c_v sum_g mean(max((V_g - R_g)^2,
-//! (V_old + clip(V_g - V_old, -+eps) - R_g)^2)) - c_e H(pi)`.
+//! (V_old + clip(V_g - V_old, -+eps) - R_g)^2)) - c_e H(pi)`; the reported KL is the mean
+//! over the rows of weight 1 in `Minibatch::kl_weight` (all rows when it is empty).
 
 use ahc_nn::gaussian;
 use ahc_rl::ppo::{Minibatch, PpoConfig, UpdateStats};
@@ -78,13 +79,19 @@ pub fn ppo_loss(
     let loss = surrogate.clone() + value_loss.mul_scalar(cfg.value_coef)
         - entropy.clone().mul_scalar(cfg.entropy_coef);
 
-    let kl = gaussian::kl(
+    let kl_rows = gaussian::kl(
         t2(&mb.old_mean, m, a, &dev),
         t1(rollout_log_std, &dev),
         mean.detach(),
         log_std.detach(),
-    )
-    .mean();
+    ); // [M]
+    let kl = if mb.kl_weight.is_empty() {
+        kl_rows.mean()
+    } else {
+        let w = t1(&mb.kl_weight, &dev);
+        let total = mb.kl_weight.iter().sum::<f32>().max(f32::MIN_POSITIVE);
+        (kl_rows * w).sum().div_scalar(total)
+    };
     let stats = UpdateStats {
         surrogate_loss: f64::from(vals(surrogate)[0]),
         value_loss: vals(per_group).into_iter().map(f64::from).collect(),

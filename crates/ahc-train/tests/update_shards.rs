@@ -38,6 +38,7 @@ fn minibatch() -> Minibatch {
         advantages: v(M),
         returns: v(M * G),
         old_values: v(M * G),
+        kl_weight: Vec::new(),
     }
 }
 
