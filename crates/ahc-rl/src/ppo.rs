@@ -58,8 +58,8 @@ pub struct PpoConfig {
     /// Weight of each reward group in the multi-critic advantage (empty: all 1).
     pub group_weights: Vec<f32>,
     /// Symmetry augmentation: every minibatch row is followed by its left-right mirror image
-    /// ([`crate::mirror`]; the env supplies the maps, `VecEnvironment::mirror`). Twice the
-    /// rows per update, so about twice the update's time.
+    /// (ahc-rl's mirror.rs, with the maps the env supplies). Twice the rows per update, so
+    /// about twice the update's time.
     pub symmetry: bool,
 }
 
