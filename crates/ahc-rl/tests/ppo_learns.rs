@@ -255,6 +255,18 @@ struct Bandit {
     u: Vec<bool>,
     k: usize,
 }
+impl Bandit {
+    /// 16 contexts, nothing collected yet.
+    fn new() -> Self {
+        Self {
+            obs: vec![0.0; 16 * D],
+            rewards: vec![0.0; 16],
+            t: vec![false; 16],
+            u: vec![false; 16],
+            k: 0,
+        }
+    }
+}
 impl VecEnvironment for Bandit {
     fn num_envs(&self) -> usize {
         16
@@ -303,13 +315,7 @@ impl VecEnvironment for Bandit {
 /// optimum is b = (0.5, -0.3) and W[0][0] = 1.
 #[test]
 fn ppo_solves_a_contextual_bandit() {
-    let mut env = Bandit {
-        obs: vec![0.0; 16 * D],
-        rewards: vec![0.0; 16],
-        t: vec![false; 16],
-        u: vec![false; 16],
-        k: 0,
-    };
+    let mut env = Bandit::new();
     let mut ac = LinearAc::new();
     let mut ppo = Ppo::new(
         PpoConfig {
@@ -331,13 +337,7 @@ fn ppo_solves_a_contextual_bandit() {
 /// iteration, before anything is collected.
 #[test]
 fn symmetry_without_mirror_maps_is_an_error() {
-    let mut env = Bandit {
-        obs: vec![0.0; 16 * D],
-        rewards: vec![0.0; 16],
-        t: vec![false; 16],
-        u: vec![false; 16],
-        k: 0,
-    };
+    let mut env = Bandit::new();
     let mut ac = LinearAc::new();
     let before = ac.p.clone();
     let cfg = PpoConfig {
