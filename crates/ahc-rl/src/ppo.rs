@@ -267,7 +267,7 @@ impl Ppo {
     ) -> Result<IterationStats, String> {
         let mirror = match &self.mirror {
             Some(Err(e)) => return Err(e.clone()),
-            Some(Ok(m)) => Some(m.clone()),
+            Some(Ok(m)) => Some(m),
             None => None,
         };
         let t0 = std::time::Instant::now();
@@ -370,7 +370,7 @@ impl Ppo {
             for m in 0..self.cfg.minibatches {
                 let ids = &idx[m * mb_size..(m + 1) * mb_size];
                 let mut mb = self.minibatch(ids, &adv, &returns);
-                if let Some(m) = &mirror {
+                if let Some(m) = mirror {
                     mb = m.augment(&mb);
                 }
                 let u = ac.update(&mb, &self.cfg, self.learning_rate);

@@ -101,3 +101,40 @@ pub fn ppo_loss(
     };
     (loss, stats)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two rows, one action: row 0's rollout mean equals the current mean (KL 0), row 1's is 1
+    /// away at std 1 (KL 0.5). All rows weigh in without `kl_weight`; with `[1, 0]` only row 0.
+    #[test]
+    fn the_kl_is_the_mean_over_the_rows_of_weight_one() {
+        let dev = ahc_nn::device();
+        let mut mb = Minibatch {
+            actor_obs: vec![0.0; 2],
+            critic_obs: vec![0.0; 2],
+            actions: vec![0.0, 0.0],
+            old_log_prob: vec![0.0, 0.0],
+            old_mean: vec![0.0, 1.0],
+            advantages: vec![1.0, 1.0],
+            returns: vec![0.0, 0.0],
+            old_values: vec![0.0, 0.0],
+            kl_weight: Vec::new(),
+        };
+        let kl = |mb: &Minibatch| {
+            let (_, stats) = ppo_loss(
+                t2(&[0.0, 0.0], 2, 1, &dev),
+                t1(&[0.0], &dev),
+                t2(&[0.0, 0.0], 2, 1, &dev),
+                mb,
+                &PpoConfig::default(),
+                &[0.0],
+            );
+            stats.kl
+        };
+        assert!((kl(&mb) - 0.25).abs() < 1e-6, "{}", kl(&mb));
+        mb.kl_weight = vec![1.0, 0.0];
+        assert!(kl(&mb).abs() < 1e-6, "{}", kl(&mb));
+    }
+}
