@@ -138,7 +138,8 @@ pub struct EnvSnapshot {
     randomization_level: f64,
     window: (usize, usize),
     steps: u64,
-    /// The clip curriculum's level and window (None in states written before it).
+    /// The clip curriculum's level and window (None in states written before it, or by a run
+    /// with the curriculum off).
     #[serde(default)]
     clip_phase: Option<LevelWindow>,
     /// The recovered episodes' states of `recover.replay_start_source = "recovered"`, oldest
@@ -733,7 +734,11 @@ impl VecEnv {
             randomization_level: self.randomization.level,
             window: (self.randomization.successes, self.randomization.episodes),
             steps: self.steps,
-            clip_phase: Some(self.clip_phase),
+            // Only a run with the clip curriculum on saves its level: a resume that turns the
+            // curriculum on starts it at its `initial_level`, not at the off-run's level 1.
+            clip_phase: (self.shared.cfg.task == TaskKind::Recover
+                && self.shared.cfg.recover.clip_curriculum.enabled)
+                .then_some(self.clip_phase),
             replay_pool: self.replay_pool.clone(),
         })
     }

@@ -225,6 +225,23 @@ fn the_clip_starts_reach_down_the_clips_as_they_succeed_and_back_up_as_they_fail
 }
 
 #[test]
+fn a_resume_that_turns_the_clip_curriculum_on_starts_it_at_its_initial_level() {
+    // A run with the curriculum off draws from the whole configured range (level 1); its
+    // saved episodes, resumed with the curriculum on, must not carry that level over.
+    let n = 4;
+    let mut off = clip_starts(0.35, 0.15);
+    off.recover.clip_curriculum.enabled = false;
+    let mut env = VecEnv::new(off, n, 1, 4).unwrap();
+    env.step(&vec![0.0f32; n * NUM_JOINTS]).unwrap();
+    let snapshot = env.snapshot().unwrap();
+    let on = clip_starts(0.35, 0.15);
+    let mut resumed = VecEnv::new(on.clone(), n, 1, 4).unwrap();
+    resumed.restore(snapshot).unwrap();
+    let level = resumed.curriculum_state().clip_phase_level;
+    assert_eq!(level, Some(on.recover.clip_curriculum.initial_level));
+}
+
+#[test]
 fn the_clip_phase_range_is_the_top_of_the_configured_one() {
     let mut cfg = clip_starts(0.35, 0.15);
     assert_eq!(cfg.recover.clip_phase_range(1.0), [0.0, 0.5]);
