@@ -672,6 +672,13 @@ impl VecEnv {
         }
     }
 
+    /// Whether the clip starts' curriculum runs (a recover task with it enabled): it then
+    /// judges the clip starts and its level is saved with the episodes.
+    fn clip_curriculum_on(&self) -> bool {
+        let cfg = &self.shared.cfg;
+        cfg.task == TaskKind::Recover && cfg.recover.clip_curriculum.enabled
+    }
+
     /// The levels the next resets draw with.
     fn levels(&self) -> Levels {
         Levels {
@@ -685,10 +692,10 @@ impl VecEnv {
     /// (standing starts count for neither, nor do first, shortened episodes). A window is
     /// `num_envs` episodes.
     fn update_levels(&mut self, done: &[usize]) {
+        let clip_on = self.clip_curriculum_on();
         let cfg = &self.shared.cfg;
         let len = self.slots.len();
         let (rand, clip) = (&cfg.randomization.curriculum, &cfg.recover.clip_curriculum);
-        let clip_on = cfg.task == TaskKind::Recover && clip.enabled;
         for &i in done {
             let ep = self.slots[i].finished.as_ref().expect("done");
             match ep.start {
@@ -736,9 +743,7 @@ impl VecEnv {
             steps: self.steps,
             // Only a run with the clip curriculum on saves its level: a resume that turns the
             // curriculum on starts it at its `initial_level`, not at the off-run's level 1.
-            clip_phase: (self.shared.cfg.task == TaskKind::Recover
-                && self.shared.cfg.recover.clip_curriculum.enabled)
-                .then_some(self.clip_phase),
+            clip_phase: self.clip_curriculum_on().then_some(self.clip_phase),
             replay_pool: self.replay_pool.clone(),
         })
     }
