@@ -126,6 +126,10 @@ pub struct FinishedEpisode {
     pub falls_after_standing: usize,
     /// Recover: where the episode started (walk: always [`Start::Fallen`]'s slot, unused).
     pub start: Start,
+    /// Recover: whether a fallen or clip start lay prone (face down; false: supine); None for
+    /// standing and replay starts, the walk task, and episodes resumed from a run state
+    /// written before this was recorded.
+    pub prone: Option<bool>,
     /// Recover: the policy step of the first fall from standing (None: no fall).
     pub first_fall_step: Option<usize>,
 }
@@ -243,6 +247,8 @@ pub struct SlotSnapshot {
     replay_seen: usize,
     #[serde(default)]
     replay_candidate: Option<ResetState>,
+    #[serde(default)]
+    prone: Option<bool>,
 }
 
 pub struct Slot {
@@ -294,6 +300,8 @@ pub struct Slot {
     falls_after_standing: usize,
     /// Recover: where this episode started.
     start: Start,
+    /// Recover: the fallen or clip start's orientation (see [`FinishedEpisode::prone`]).
+    prone: Option<bool>,
     /// Recover: the step of this episode's first fall from standing.
     first_fall_step: Option<usize>,
     /// Recover: the state replay starts begin from (`recover.replay_start_share`), base
@@ -353,6 +361,7 @@ impl Slot {
             stood: false,
             falls_after_standing: 0,
             start: Start::Fallen,
+            prone: None,
             first_fall_step: None,
             replay: None,
             replay_seen: 0,
@@ -454,7 +463,9 @@ impl Slot {
             .stand_ups
             .as_ref()
             .expect("built when clip_start_share > 0");
-        let clip = &clips[usize::from(self.rng.random::<f64>() < r.prone_share)];
+        let prone = self.rng.random::<f64>() < r.prone_share;
+        self.prone = Some(prone);
+        let clip = &clips[usize::from(prone)];
         let [lo, hi] = r.clip_phase_range(clip_level);
         let t = (lo + self.rng.random::<f64>() * (hi - lo)) * clip.duration();
         let mut s = ResetState {
@@ -557,6 +568,7 @@ impl Slot {
             TaskKind::Walk => Start::Standing,
             TaskKind::Recover => self.draw_start(sh),
         };
+        self.prone = None;
         let start = if kind == Start::Replay {
             let mut s = self.replay.clone().expect("drawn only when recorded");
             for (p, o) in s.base_pos.iter_mut().zip(self.origin) {
@@ -574,6 +586,7 @@ impl Slot {
         } else {
             // Supine: pitched -90 deg about y (chest up); prone: +90 deg (HoST's starts).
             let prone = self.rng.random::<f64>() < cfg.recover.prone_share;
+            self.prone = Some(prone);
             let pitch = if prone {
                 std::f64::consts::FRAC_PI_2
             } else {
@@ -697,6 +710,7 @@ impl Slot {
             replay: self.replay.clone(),
             replay_seen: self.replay_seen,
             replay_candidate: self.replay_candidate.clone(),
+            prone: self.prone,
         }
     }
 
@@ -778,6 +792,7 @@ impl Slot {
         self.replay = s.replay;
         self.replay_seen = s.replay_seen;
         self.replay_candidate = s.replay_candidate;
+        self.prone = s.prone;
         Ok(())
     }
 
@@ -893,6 +908,7 @@ impl Slot {
                 lift_force: self.lift_force,
                 falls_after_standing: self.falls_after_standing,
                 start: self.start,
+                prone: self.prone,
                 first_fall_step: self.first_fall_step,
             });
             // The VecEnv may move the origin (curriculum) before calling `reset`.

@@ -71,6 +71,14 @@ pub struct EpisodeStats {
     pub recovered_share: f64,
     /// Recover: mean falls from standing per episode.
     pub mean_falls_after_standing: f64,
+    /// Recover: the fallen starts that lay prone (the rest of `count` lay supine, but for
+    /// episodes resumed from a run state that did not record it).
+    pub prone_starts: usize,
+    /// Recover: share of the prone fallen starts that recovered (as `recovered_share`); None
+    /// when there were none.
+    pub prone_recovered_share: Option<f64>,
+    /// Recover: the same for the supine fallen starts.
+    pub supine_recovered_share: Option<f64>,
     /// First episodes cut short by `random_initial_episode_length`, left out of every
     /// statistic above (`count` included).
     pub shortened: usize,
@@ -963,6 +971,10 @@ impl VecEnv {
             .count() as f64
             / n;
         st.recovered_share = recovered_share(&eps).expect("eps is not empty");
+        let lying = |prone| eps.iter().filter(move |e| e.prone == Some(prone));
+        st.prone_starts = lying(true).count();
+        st.prone_recovered_share = recovered_share(lying(true));
+        st.supine_recovered_share = recovered_share(lying(false));
         st.mean_falls_after_standing = eps
             .iter()
             .map(|e| e.falls_after_standing as f64)
@@ -982,9 +994,11 @@ impl VecEnv {
 }
 
 /// The share of `eps` that recovered ([`FinishedEpisode::recovered`]); None when empty.
-fn recovered_share(eps: &[FinishedEpisode]) -> Option<f64> {
-    (!eps.is_empty())
-        .then(|| eps.iter().filter(|e| e.recovered()).count() as f64 / eps.len() as f64)
+fn recovered_share<'a>(eps: impl IntoIterator<Item = &'a FinishedEpisode>) -> Option<f64> {
+    let (n, up) = eps.into_iter().fold((0usize, 0usize), |(n, up), e| {
+        (n + 1, up + usize::from(e.recovered()))
+    });
+    (n > 0).then(|| up as f64 / n as f64)
 }
 
 /// HoST's action bound: moves an env's action scale by `sign * action_scale_step` within

@@ -122,6 +122,47 @@ fn recovery_starts_supine_or_prone_and_limp() {
 }
 
 #[test]
+fn the_recovery_statistics_split_the_fallen_starts_by_orientation() {
+    // `EpisodeStats::prone_starts` and the recovered shares per orientation count each fallen
+    // start as it lay at its reset (supine: gravity along the base's -x), and leave the
+    // standing starts out; an orientation none of the episodes had reads None.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.standing_start_share = 0.25;
+    cfg.recover.episode_length = 0.4; // 20 steps
+    cfg.recover.unactuated = 0.2;
+    let n = 32;
+    for prone_share in [0.5, 1.0, 0.0] {
+        cfg.recover.prone_share = prone_share;
+        let mut env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+        let g: Vec<[f64; 3]> = env.slots().iter().map(|s| s.sim.state().gravity).collect();
+        let standing = g.iter().filter(|g| -g[2] > 0.99).count();
+        let prone = g.iter().filter(|g| g[0] > 0.99).count();
+        assert_eq!(
+            standing + prone + g.iter().filter(|g| g[0] < -0.99).count(),
+            n
+        );
+        for _ in 0..20 {
+            env.step(&vec![0.0f32; n * 20]).unwrap();
+        }
+        let st = env.drain_episodes();
+        assert_eq!((st.standing_starts, st.count), (standing, n - standing));
+        assert_eq!(st.prone_starts, prone, "prone_share {prone_share}");
+        // Nobody stands up in 0.2 s of actuation: 0 where an orientation was drawn.
+        let share = |k: usize| (k > 0).then_some(0.0);
+        assert_eq!(st.prone_recovered_share, share(prone), "{prone_share}");
+        assert_eq!(
+            st.supine_recovered_share,
+            share(n - standing - prone),
+            "{prone_share}"
+        );
+        if prone_share == 0.5 {
+            assert!(prone > 2 && n - standing - prone > 2, "both drawn: {prone}");
+        }
+    }
+}
+
+#[test]
 fn randomization_stays_in_range_for_many_seeds() {
     let cfg = EnvConfig::walk();
     let g1 = ahc_sim::build_g1(&cfg.sim, ahc_sim::Ground::Plane).unwrap();

@@ -445,6 +445,15 @@ pub fn train_until(
             "episode/falls_after_standing".into(),
             recover_only(ep.mean_falls_after_standing),
         );
+        // The same rule split by the fallen start's orientation (NaN when none of it ended).
+        row.insert(
+            "episode/prone_recovered_share".into(),
+            ep.prone_recovered_share.unwrap_or(f64::NAN),
+        );
+        row.insert(
+            "episode/supine_recovered_share".into(),
+            ep.supine_recovered_share.unwrap_or(f64::NAN),
+        );
         // Standing starts (`recover.standing_start_share`), kept out of the statistics above:
         // the share still up at the time-out without a fall, and the mean seconds up before
         // the first fall (NaN when none ended).
