@@ -21,6 +21,28 @@ impl Series {
             points,
         }
     }
+
+    /// The trailing mean over the last `window` points (fewer at the start), named
+    /// `NAME (mean of WINDOW)`; `window` 0 or 1 returns the series unchanged.
+    pub fn trailing_mean(self, window: usize) -> Self {
+        if window <= 1 {
+            return self;
+        }
+        let mut sum = 0.0;
+        let points = (0..self.points.len())
+            .map(|i| {
+                sum += self.points[i].1;
+                if i >= window {
+                    sum -= self.points[i - window].1;
+                }
+                (self.points[i].0, sum / (i + 1).min(window) as f64)
+            })
+            .collect();
+        Self {
+            name: format!("{} (mean of {window})", self.name),
+            points,
+        }
+    }
 }
 
 /// A chart to draw.
@@ -152,5 +174,22 @@ impl Chart {
             w.write_image_data(&rgb).map_err(|e| draw(e.to_string()))?;
         }
         Ok(ahc_atomic::write(path, &bytes)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trailing_mean_by_hand() {
+        let s = Series::new("a", vec![(0.0, 1.0), (1.0, 3.0), (2.0, 5.0), (3.0, 9.0)]);
+        let m = s.clone().trailing_mean(2);
+        assert_eq!(m.name, "a (mean of 2)");
+        assert_eq!(
+            m.points,
+            vec![(0.0, 1.0), (1.0, 2.0), (2.0, 4.0), (3.0, 7.0)]
+        );
+        assert_eq!(s.clone().trailing_mean(1).points, s.points);
     }
 }

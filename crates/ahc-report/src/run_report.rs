@@ -10,12 +10,14 @@ use std::path::{Path, PathBuf};
 
 use crate::{Chart, MetricsLog, ReportError, Series};
 
-/// One chart of the report: the columns containing any of `patterns`.
+/// One chart of the report: the columns containing any of `patterns`, each drawn as its
+/// trailing mean over `smooth` logged iterations (0: as logged).
 struct Plot {
     file: &'static str,
     title: &'static str,
     y_label: &'static str,
     patterns: &'static [&'static str],
+    smooth: usize,
 }
 
 const PLOTS: &[Plot] = &[
@@ -24,60 +26,81 @@ const PLOTS: &[Plot] = &[
         title: "Episode return per reward group",
         y_label: "return per episode",
         patterns: &["episode_return/"],
+        smooth: 0,
     },
     Plot {
         file: "value_loss.png",
         title: "Value loss per critic",
         y_label: "value loss",
         patterns: &["value_loss/"],
+        smooth: 0,
     },
     Plot {
         file: "velocity_tracking.png",
         title: "Velocity tracking (walk)",
         y_label: "reward per episode",
         patterns: &["episode_term/track_lin_vel", "episode_term/track_ang_vel"],
+        smooth: 0,
     },
     Plot {
         file: "standing.png",
         title: "Recovery: share of episodes standing at the end, final head height",
         y_label: "share / m",
         patterns: &["episode/stood_share", "episode/final_head_height"],
+        smooth: 0,
+    },
+    Plot {
+        file: "recovered.png",
+        title: "Recovery: fallen starts recovered, all / prone / supine",
+        y_label: "share (up at the time-out, no fall after)",
+        patterns: &[
+            "episode/recovered_share",
+            "episode/prone_recovered_share",
+            "episode/supine_recovered_share",
+        ],
+        smooth: 50,
     },
     Plot {
         file: "episode_length.png",
         title: "Episode length",
         y_label: "policy steps",
         patterns: &["episode/length"],
+        smooth: 0,
     },
     Plot {
         file: "discriminator.png",
         title: "AMP discriminator output (reference +1, policy -1) and style reward",
         y_label: "D(window) / reward",
         patterns: &["amp/d_reference", "amp/d_policy", "amp/style_reward"],
+        smooth: 0,
     },
     Plot {
         file: "gradient_cosine.png",
         title: "Cosine similarity of the walk and recovery actor gradients",
         y_label: "cos(g_walk, g_recover)",
         patterns: &["pcgrad/cos"],
+        smooth: 0,
     },
     Plot {
         file: "terrain_level.png",
         title: "Terrain level per task",
         y_label: "mean level",
         patterns: &["terrain/level"],
+        smooth: 0,
     },
     Plot {
         file: "distill_loss.png",
         title: "Distillation loss per behavior",
         y_label: "loss",
         patterns: &["distill/loss"],
+        smooth: 0,
     },
     Plot {
         file: "throughput.png",
         title: "Throughput",
         y_label: "env steps / s",
         patterns: &["perf/steps_per_second"],
+        smooth: 0,
     },
 ];
 
@@ -109,21 +132,24 @@ pub fn write(run: &Path, out: &Path) -> Result<Written, ReportError> {
             .map(String::as_str)
             .filter(|c| plot.patterns.iter().any(|p| c.contains(p)))
             .collect();
-        let series: Vec<Series> = cols
+        let series: Vec<(&str, Series)> = cols
             .iter()
-            .filter_map(|c| log.series(c).map(|pts| Series::new(*c, pts)))
-            .filter(|s| !s.points.is_empty())
+            .filter_map(|c| log.series(c).map(|pts| (*c, Series::new(*c, pts))))
+            .filter(|(_, s)| !s.points.is_empty())
             .collect();
         if series.is_empty() {
             continue;
         }
-        for s in &series {
-            let start = log.window_mean(&s.name, WINDOW, false).unwrap_or(f64::NAN);
-            let end = log.window_mean(&s.name, WINDOW, true).unwrap_or(f64::NAN);
-            let _ = writeln!(md, "| `{}` | {start:.4} | {end:.4} |", s.name);
+        for (c, _) in &series {
+            let start = log.window_mean(c, WINDOW, false).unwrap_or(f64::NAN);
+            let end = log.window_mean(c, WINDOW, true).unwrap_or(f64::NAN);
+            let _ = writeln!(md, "| `{c}` | {start:.4} | {end:.4} |");
         }
         let mut chart = Chart::new(plot.title, "iteration", plot.y_label);
-        chart.series = series;
+        chart.series = series
+            .into_iter()
+            .map(|(_, s)| s.trailing_mean(plot.smooth))
+            .collect();
         let path = out.join(plot.file);
         chart.write_png(&path)?;
         written.charts.push(path);
