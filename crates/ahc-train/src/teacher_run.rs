@@ -445,36 +445,25 @@ pub fn train_until(
             "episode/falls_after_standing".into(),
             recover_only(ep.mean_falls_after_standing),
         );
-        // The same rule split by the fallen start's orientation (NaN when none of it ended).
-        row.insert(
-            "episode/prone_recovered_share".into(),
-            ep.prone_recovered_share.unwrap_or(f64::NAN),
-        );
-        row.insert(
-            "episode/supine_recovered_share".into(),
-            ep.supine_recovered_share.unwrap_or(f64::NAN),
-        );
-        // Standing starts (`recover.standing_start_share`), kept out of the statistics above:
-        // the share still up at the time-out without a fall, and the mean seconds up before
-        // the first fall (NaN when none ended).
-        row.insert(
-            "episode/standing_start_kept_share".into(),
-            ep.standing_start_kept_share.unwrap_or(f64::NAN),
-        );
-        row.insert(
-            "episode/standing_start_seconds_up".into(),
-            ep.standing_start_seconds_up.unwrap_or(f64::NAN),
-        );
-        // Clip starts (`recover.clip_start_share`), also kept out: the share that recovered.
-        row.insert(
-            "episode/clip_start_recovered_share".into(),
-            ep.clip_start_recovered_share.unwrap_or(f64::NAN),
-        );
-        // Replay starts (`recover.replay_start_share`), kept out as well.
-        row.insert(
-            "episode/replay_start_recovered_share".into(),
-            ep.replay_start_recovered_share.unwrap_or(f64::NAN),
-        );
+        // Shares of starts kept out of the statistics above, and the same rule split by the
+        // fallen start's orientation; NaN when none of those episodes ended. Standing starts
+        // (`recover.standing_start_share`): the share still up at the time-out without a
+        // fall, and the mean seconds up before the first fall; clip starts
+        // (`recover.clip_start_share`) and replay starts (`recover.replay_start_share`): the
+        // share that recovered.
+        for (name, v) in [
+            ("prone_recovered_share", ep.prone_recovered_share),
+            ("supine_recovered_share", ep.supine_recovered_share),
+            ("standing_start_kept_share", ep.standing_start_kept_share),
+            ("standing_start_seconds_up", ep.standing_start_seconds_up),
+            ("clip_start_recovered_share", ep.clip_start_recovered_share),
+            (
+                "replay_start_recovered_share",
+                ep.replay_start_recovered_share,
+            ),
+        ] {
+            row.insert(format!("episode/{name}"), v.unwrap_or(f64::NAN));
+        }
         row.insert("episode/replay_pool".into(), ep.replay_pool as f64);
         // How episodes ended, as shares of those that ended: time-outs (the walk target), and
         // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
