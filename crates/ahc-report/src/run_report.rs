@@ -132,23 +132,24 @@ pub fn write(run: &Path, out: &Path) -> Result<Written, ReportError> {
             .map(String::as_str)
             .filter(|c| plot.patterns.iter().any(|p| c.contains(p)))
             .collect();
-        let series: Vec<(&str, Series)> = cols
+        let series: Vec<Series> = cols
             .iter()
-            .filter_map(|c| log.series(c).map(|pts| (*c, Series::new(*c, pts))))
-            .filter(|(_, s)| !s.points.is_empty())
+            .filter_map(|c| log.series(c).map(|pts| Series::new(*c, pts)))
+            .filter(|s| !s.points.is_empty())
             .collect();
         if series.is_empty() {
             continue;
         }
-        for (c, _) in &series {
-            let start = log.window_mean(c, WINDOW, false).unwrap_or(f64::NAN);
-            let end = log.window_mean(c, WINDOW, true).unwrap_or(f64::NAN);
-            let _ = writeln!(md, "| `{c}` | {start:.4} | {end:.4} |");
+        // The summary reads the logged column (the series' name before any smoothing).
+        for s in &series {
+            let start = log.window_mean(&s.name, WINDOW, false).unwrap_or(f64::NAN);
+            let end = log.window_mean(&s.name, WINDOW, true).unwrap_or(f64::NAN);
+            let _ = writeln!(md, "| `{}` | {start:.4} | {end:.4} |", s.name);
         }
         let mut chart = Chart::new(plot.title, "iteration", plot.y_label);
         chart.series = series
             .into_iter()
-            .map(|(_, s)| s.trailing_mean(plot.smooth))
+            .map(|s| s.trailing_mean(plot.smooth))
             .collect();
         let path = out.join(plot.file);
         chart.write_png(&path)?;

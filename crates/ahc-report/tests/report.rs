@@ -89,6 +89,50 @@ fn report_from_a_recorded_run() {
 }
 
 #[test]
+fn the_recovered_chart_is_drawn_smoothed_and_summarized_as_logged() {
+    // recovered.png takes the fallen starts' shares (all / prone / supine, not the clip
+    // starts'), and its report.md rows are the logged columns' means, not the smoothed ones.
+    let run = scratch("recovered");
+    let mut csv = String::from(
+        "iteration,episode/recovered_share,episode/supine_recovered_share,episode/clip_start_recovered_share\n",
+    );
+    for i in 0..100 {
+        // recovered 1 on odd iterations; supine not logged (NaN) before 50.
+        let supine = if i < 50 {
+            "NaN".to_string()
+        } else {
+            "0.25".into()
+        };
+        csv.push_str(&format!("{i},{},{supine},0.5\n", i % 2));
+    }
+    std::fs::write(run.join("metrics.csv"), csv).unwrap();
+    let out = run.join("report");
+    let w = ahc_report::run_report::write(&run, &out).unwrap();
+    assert!(
+        w.charts.iter().any(|p| p.ends_with("recovered.png")),
+        "{:?}",
+        w.charts
+    );
+    let md = std::fs::read_to_string(&w.markdown).unwrap();
+    // Ten first / last logged values: 0, 1, 0, ... -> 0.5.
+    assert!(
+        md.contains("| `episode/recovered_share` | 0.5000 | 0.5000 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| `episode/supine_recovered_share` | 0.2500 | 0.2500 |"),
+        "{md}"
+    );
+    assert!(!md.contains("mean of"), "{md}");
+    assert!(
+        !md.contains("clip_start"),
+        "no chart takes the clip starts: {md}"
+    );
+    let (wd, ht, _) = decode(&out.join("recovered.png"));
+    assert_eq!((wd, ht), (800, 450));
+}
+
+#[test]
 fn a_missing_log_names_the_file() {
     let run = scratch("missing");
     let e = ahc_report::run_report::write(&run, &run)
