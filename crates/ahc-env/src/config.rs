@@ -132,6 +132,12 @@ pub struct ForceCurriculum {
     /// initial force). None (the default, HoST's): the lift alone.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub harness: Option<Harness>,
+    /// Lift only the fallen starts that lie supine (false, the default and HoST's: every
+    /// fallen start). The force rules then judge only those episodes, so an env's force
+    /// follows its supine episodes alone: help for the half of the starts a policy has not
+    /// learned, none for the half it has.
+    #[serde(default)]
+    pub supine_only: bool,
 }
 
 /// Gains of the [`ForceCurriculum::harness`] at the whole initial force, applied to the pelvis
@@ -260,6 +266,7 @@ impl Default for ForceCurriculum {
             action_scale_min: 0.25,
             head_band: None,
             harness: None,
+            supine_only: false,
         }
     }
 }
@@ -376,6 +383,11 @@ pub struct RecoverConfig {
     pub spawn_height: f64,
     /// Share of prone starts (the rest are supine).
     pub prone_share: f64,
+    /// Share of the clip starts that begin in the prone clip (the rest in the supine one).
+    /// None (the default): `prone_share`, as for the fallen starts. 0 spends every clip start
+    /// on the supine way up while the fallen starts keep `prone_share`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clip_prone_share: Option<f64>,
     /// Share of training episodes that start standing in the default pose, actuated from the
     /// first step and without the upward force, instead of fallen (neither HoST nor the paper
     /// has them; 0 by default). They teach the balance that a policy which gets up needs to
@@ -463,6 +475,7 @@ impl Default for RecoverConfig {
             unactuated: 0.6,
             spawn_height: 0.5,
             prone_share: 0.5,
+            clip_prone_share: None,
             standing_start_share: 0.0,
             standing_start_crouch: 0.0,
             clip_start_share: 0.0,
@@ -678,6 +691,15 @@ impl EnvConfig {
             return Err(EnvError::config(
                 "recover.prone_share",
                 r.prone_share,
+                "must be in [0, 1]",
+            ));
+        }
+        if let Some(c) = r.clip_prone_share
+            && !(0.0..=1.0).contains(&c)
+        {
+            return Err(EnvError::config(
+                "recover.clip_prone_share",
+                c,
                 "must be in [0, 1]",
             ));
         }

@@ -453,7 +453,7 @@ impl Slot {
     }
 
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
-    /// (prone as `recover.prone_share` draws) at a phase drawn in `recover.clip_start_phase` as
+    /// (prone as `recover.clip_prone_share` draws, `prone_share` where unset) at a phase drawn in `recover.clip_start_phase` as
     /// the clip curriculum's `clip_level` narrows it ([`RecoverConfig::clip_phase_range`]), at
     /// rest, its lowest point just above the ground (one forward pass; on a height field the
     /// contact depth is along the surface normal, so slopes leave it a little off).
@@ -463,7 +463,7 @@ impl Slot {
             .stand_ups
             .as_ref()
             .expect("built when clip_start_share > 0");
-        let prone = self.rng.random::<f64>() < r.prone_share;
+        let prone = self.rng.random::<f64>() < r.clip_prone_share.unwrap_or(r.prone_share);
         self.prone = Some(prone);
         let clip = &clips[usize::from(prone)];
         let [lo, hi] = r.clip_phase_range(clip_level);
@@ -988,24 +988,27 @@ impl Slot {
         }
     }
 
-    /// HoST's upward force on the base while it rises (set by the VecEnv's curriculum) and the
-    /// harness beside it where one is set, plus the `perturbation` where there is one.
+    /// HoST's upward force on the base while it rises (set by the VecEnv's curriculum; fallen
+    /// starts only, supine ones only under `force_curriculum.supine_only`) and the harness
+    /// beside it where one is set, plus the `perturbation` where there is one.
     fn apply_lift(&mut self, sh: &Shared) {
         let pelvis = sh.g1.layout.pelvis;
         let fc = &sh.cfg.recover.force_curriculum;
         let st = self.sim.state();
         let upright = -st.gravity[2];
-        let f =
-            if self.lift_force > 0.0 && self.start == Start::Fallen && upright > fc.min_uprightness
-            {
-                let fade = fc.head_band.map_or(1.0, |band| {
-                    let head = st.head_height - sh.ground(st.base_pos[0], st.base_pos[1]);
-                    1.0 - band_ramp(head, band)
-                });
-                self.lift_force * fade
-            } else {
-                0.0
-            };
+        let f = if self.lift_force > 0.0
+            && self.start == Start::Fallen
+            && !(fc.supine_only && self.prone == Some(true))
+            && upright > fc.min_uprightness
+        {
+            let fade = fc.head_band.map_or(1.0, |band| {
+                let head = st.head_height - sh.ground(st.base_pos[0], st.base_pos[1]);
+                1.0 - band_ramp(head, band)
+            });
+            self.lift_force * fade
+        } else {
+            0.0
+        };
         // The lift along z, and the harness scaled by this env's share of the initial force.
         let mut lift = [0.0, 0.0, f, 0.0, 0.0, 0.0];
         if let Some(h) = fc.harness

@@ -579,6 +579,14 @@ impl VecEnv {
             }
         }
         let fc = &cfg.recover.force_curriculum;
+        // The episodes the force rules judge: those the lift can act on.
+        let judged: Vec<usize> = judged
+            .into_iter()
+            .filter(|&i| {
+                !fc.supine_only
+                    || self.slots[i].finished.as_ref().expect("done").prone == Some(false)
+            })
+            .collect();
         match fc.rule {
             // HoST's rule: when the mean final head height of the envs resetting this step
             // passes the threshold, those envs (and only those) lose `step` newtons of their

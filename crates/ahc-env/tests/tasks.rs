@@ -599,6 +599,86 @@ fn the_reached_force_rule_helps_as_needed() {
 }
 
 #[test]
+fn a_supine_only_lift_acts_on_and_is_judged_by_the_supine_starts_alone() {
+    // `force_curriculum.supine_only`: the lift acts on the fallen starts that lie supine, and
+    // the force rule moves only the forces of envs whose episode lay supine.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.random_initial_episode_length = false; // every first episode judged
+    cfg.recover.episode_length = 0.2; // 10 steps
+    cfg.recover.unactuated = 0.1;
+    cfg.recover.force_curriculum.enabled = true;
+    cfg.recover.force_curriculum.rule = ahc_env::config::ForceRule::Reached;
+    cfg.recover.force_curriculum.min_uprightness = -2.0; // lift whatever the posture
+    cfg.recover.force_curriculum.supine_only = true;
+    let n = 32;
+    let mut env = VecEnv::new(cfg, n, 1, 4).unwrap();
+    let f0 = env.lift_force();
+    let mut state = env.curriculum_state();
+    state.lift_forces = vec![f0 / 2.0; n];
+    env.restore_curriculum(state).unwrap();
+    let supine: Vec<bool> = env
+        .slots()
+        .iter()
+        .map(|s| s.sim.state().gravity[0] < -0.99)
+        .collect();
+    let k = supine.iter().filter(|s| **s).count();
+    assert!(
+        (4..=28).contains(&k),
+        "both postures drawn: {k} supine of {n}"
+    );
+    env.step(&vec![0.0f32; n * 20]).unwrap();
+    for (s, &sup) in env.slots().iter().zip(&supine) {
+        let lifted = s.sim.data().xfrc_applied().iter().any(|w| w[2] != 0.0);
+        assert_eq!(lifted, sup, "only the supine starts are lifted");
+    }
+    for _ in 1..10 {
+        env.step(&vec![0.0f32; n * 20]).unwrap();
+    }
+    assert_eq!(env.drain_episodes().count, n, "all timed out");
+    // Nobody stood: each supine episode raises its env's force by `step`, prone ones keep it.
+    let forces = env.curriculum_state().lift_forces;
+    for (f, &sup) in forces.iter().zip(&supine) {
+        let want = f0 / 2.0 + if sup { 20.0 } else { 0.0 };
+        assert!(
+            (f - want).abs() < 1e-9,
+            "supine {sup}: {f} N, want {want} N"
+        );
+    }
+}
+
+#[test]
+fn the_clip_starts_draw_their_own_prone_share() {
+    // `recover.clip_prone_share`: the clip starts lie prone at their own share, the fallen
+    // starts at `prone_share`; unset, the clip starts follow `prone_share` too.
+    let mut cfg = EnvConfig::recover();
+    cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+    cfg.recover.prone_share = 1.0;
+    cfg.recover.clip_start_share = 0.5;
+    cfg.recover.clip_start_phase = [0.0, 0.0]; // lying, as the fallen starts do
+    let n = 32;
+    let supine = |cfg: &EnvConfig| {
+        let env = VecEnv::new(cfg.clone(), n, 1, 4).unwrap();
+        let g: Vec<[f64; 3]> = env.slots().iter().map(|s| s.sim.state().gravity).collect();
+        assert!(
+            g.iter().all(|g| g[0].abs() > 0.9),
+            "every start lies face up or down: {g:?}"
+        );
+        g.iter().filter(|g| g[0] < -0.9).count()
+    };
+    assert_eq!(supine(&cfg), 0, "unset: the clips follow prone_share 1");
+    cfg.recover.clip_prone_share = Some(0.0);
+    let k = supine(&cfg);
+    assert!(
+        (4..=28).contains(&k),
+        "about half (the clip starts) supine: {k} of {n}"
+    );
+    cfg.recover.clip_prone_share = Some(1.5);
+    let err = VecEnv::new(cfg, n, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.clip_prone_share"), "{err}");
+}
+
+#[test]
 fn standing_starts_are_actuated_unassisted_and_kept_out_of_the_recovery_statistics() {
     // `recover.standing_start_share`: that share of the episodes starts upright in the default
     // pose, actuated from the first step and without the lift; the rest start fallen and limp.
