@@ -453,10 +453,11 @@ impl Slot {
     }
 
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
-    /// (prone as `recover.clip_prone_share` draws, `prone_share` where unset) at a phase drawn in `recover.clip_start_phase` as
-    /// the clip curriculum's `clip_level` narrows it ([`RecoverConfig::clip_phase_range`]), at
-    /// rest, its lowest point just above the ground (one forward pass; on a height field the
-    /// contact depth is along the surface normal, so slopes leave it a little off).
+    /// (prone as `recover.clip_prone_share` draws, `prone_share` where unset) at a phase drawn
+    /// in `recover.clip_start_phase` as the clip curriculum's `clip_level` narrows it
+    /// ([`RecoverConfig::clip_phase_range`]), at rest, its lowest point just above the ground
+    /// (one forward pass; on a height field the contact depth is along the surface normal, so
+    /// slopes leave it a little off).
     fn clip_state(&mut self, sh: &Shared, yaw_q: [f64; 4], clip_level: f64) -> ResetState {
         let r = &sh.cfg.recover;
         let clips = sh
