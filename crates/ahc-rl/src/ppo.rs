@@ -19,6 +19,12 @@ use crate::storage::{RolloutStorage, Transition};
 pub struct PpoConfig {
     /// Adam learning rate (initial, when adaptive).
     pub learning_rate: f64,
+    /// Steps of a fixed rate, `[iteration, rate]` pairs with increasing iterations: at each
+    /// pair's iteration the rate becomes its rate and stays so (before the first pair:
+    /// `learning_rate`); the step-back halving of `max_kl` grows back to the rate in force.
+    /// Only with `adaptive_lr = false`. The shipped recovery teacher: `learning_rate = 3e-4`,
+    /// `[[1161, 1e-4]]` (at 3e-4 its run lost rising at 1.5e7 env steps).
+    pub learning_rate_schedule: Vec<(u64, f64)>,
     /// Steps per env per iteration.
     pub steps_per_env: usize,
     /// Passes over the batch per iteration.
@@ -67,6 +73,7 @@ impl Default for PpoConfig {
     fn default() -> Self {
         Self {
             learning_rate: 1e-3,
+            learning_rate_schedule: Vec::new(),
             steps_per_env: 32,
             epochs: 5,
             minibatches: 4,
@@ -93,6 +100,23 @@ impl PpoConfig {
         if self.learning_rate.is_nan() || self.learning_rate <= 0.0 {
             return bad("learning_rate", self.learning_rate.to_string());
         }
+        let mut previous = None;
+        for &(it, rate) in &self.learning_rate_schedule {
+            if !(rate.is_finite() && rate > 0.0) || previous.is_some_and(|p| it <= p) {
+                return bad(
+                    "learning_rate_schedule",
+                    format!("[{it}, {rate}]: each rate > 0, iterations increasing"),
+                );
+            }
+            previous = Some(it);
+        }
+        if self.adaptive_lr && !self.learning_rate_schedule.is_empty() {
+            return bad(
+                "learning_rate_schedule",
+                "set with adaptive_lr = true: a schedule fixes the rate; set adaptive_lr = false"
+                    .into(),
+            );
+        }
         if self.steps_per_env == 0 || self.epochs == 0 || self.minibatches == 0 {
             return bad("steps_per_env / epochs / minibatches", "0".into());
         }
@@ -106,6 +130,16 @@ impl PpoConfig {
             return bad("clip", self.clip.to_string());
         }
         Ok(())
+    }
+
+    /// The fixed rate in force at `iteration`: the last schedule pair at or before it, else
+    /// `learning_rate`.
+    pub fn learning_rate_at(&self, iteration: u64) -> f64 {
+        self.learning_rate_schedule
+            .iter()
+            .rev()
+            .find(|(it, _)| *it <= iteration)
+            .map_or(self.learning_rate, |(_, rate)| *rate)
     }
 }
 
@@ -222,6 +256,9 @@ const MAX_LEARNING_RATE: f64 = 1e-2;
 pub struct Ppo {
     pub cfg: PpoConfig,
     pub learning_rate: f64,
+    /// The fixed rate in force (`cfg.learning_rate_at` of the iteration, set by
+    /// [`Ppo::schedule`]): what the rate grows back to after a step taken back.
+    rate_in_force: f64,
     storage: RolloutStorage,
     /// The env's mirror maps when `cfg.symmetry` (validated against its widths).
     mirror: Option<Result<Mirror, String>>,
@@ -250,11 +287,27 @@ impl Ppo {
         });
         Self {
             learning_rate: cfg.learning_rate,
+            rate_in_force: cfg.learning_rate,
             cfg,
             storage,
             mirror,
             actor_obs: Vec::new(),
             critic_obs: Vec::new(),
+        }
+    }
+
+    /// Before iteration `iteration`: the schedule's rate in force; at a pair's own iteration the
+    /// rate becomes it. Called before every iteration, a resumed run takes the rates of the
+    /// uninterrupted one (its adapted rate restored first).
+    pub fn schedule(&mut self, iteration: u64) {
+        self.rate_in_force = self.cfg.learning_rate_at(iteration);
+        if self
+            .cfg
+            .learning_rate_schedule
+            .iter()
+            .any(|(it, _)| *it == iteration)
+        {
+            self.learning_rate = self.rate_in_force;
         }
     }
 
@@ -408,7 +461,7 @@ impl Ppo {
         if stats.undone {
             self.learning_rate = (self.learning_rate / 2.0).max(MIN_LEARNING_RATE);
         } else if !self.cfg.adaptive_lr {
-            self.learning_rate = (self.learning_rate * 1.5).min(self.cfg.learning_rate);
+            self.learning_rate = (self.learning_rate * 1.5).min(self.rate_in_force);
         }
         let k = f64::from(updates.max(1));
         stats.surrogate_loss /= k;

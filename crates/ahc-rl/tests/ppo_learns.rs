@@ -392,31 +392,32 @@ fn max_kl_stops_an_iteration_that_moves_the_policy_too_far() {
     assert!(bounded.max_kl > 0.05);
 }
 
+/// `LinearAc` whose `update` reports "taken back" on the calls listed.
+struct Undoing {
+    ac: LinearAc,
+    calls: usize,
+    undo_at: Vec<usize>,
+}
+impl ActorCritic for Undoing {
+    fn act(&mut self, obs: &[f32], critic: &[f32], rng: &mut dyn rand::RngCore) -> ActOut {
+        self.ac.act(obs, critic, rng)
+    }
+    fn values(&mut self, critic: &[f32]) -> Vec<f32> {
+        self.ac.values(critic)
+    }
+    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
+        self.calls += 1;
+        let mut u = self.ac.update(mb, cfg, lr);
+        u.undone = self.undo_at.contains(&self.calls);
+        u
+    }
+}
+
 /// The back-off of `max_kl` at a fixed rate: an iteration whose step was taken back halves the
 /// rate for the next one (without it the next iteration retries the same step from the same
 /// state), and clean iterations grow it back by 1.5 up to the configured rate.
 #[test]
 fn a_step_taken_back_halves_the_fixed_rate_until_clean_iterations_restore_it() {
-    /// `LinearAc` whose `update` reports "taken back" on the calls listed.
-    struct Undoing {
-        ac: LinearAc,
-        calls: usize,
-        undo_at: Vec<usize>,
-    }
-    impl ActorCritic for Undoing {
-        fn act(&mut self, obs: &[f32], critic: &[f32], rng: &mut dyn rand::RngCore) -> ActOut {
-            self.ac.act(obs, critic, rng)
-        }
-        fn values(&mut self, critic: &[f32]) -> Vec<f32> {
-            self.ac.values(critic)
-        }
-        fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
-            self.calls += 1;
-            let mut u = self.ac.update(mb, cfg, lr);
-            u.undone = self.undo_at.contains(&self.calls);
-            u
-        }
-    }
     let mut env = env::PointMass::new(64, 1);
     let cfg = PpoConfig {
         adaptive_lr: false,
@@ -444,4 +445,71 @@ fn a_step_taken_back_halves_the_fixed_rate_until_clean_iterations_restore_it() {
     );
     assert_eq!(ac.calls, 20 + 2 + 1 + 3 * 20);
     assert!((ppo.learning_rate - 5.625e-4 * 1.5).abs() < 1e-12);
+}
+
+/// `learning_rate_schedule`: at each pair's iteration the fixed rate becomes the pair's and
+/// stays so; a step taken back halves it and clean iterations grow it back to the rate in
+/// force, not to `learning_rate`.
+#[test]
+fn a_rate_schedule_steps_the_fixed_rate_at_its_iterations() {
+    let cfg = PpoConfig {
+        adaptive_lr: false,
+        learning_rate: 1e-3,
+        learning_rate_schedule: vec![(2, 2.5e-4), (4, 5e-4)],
+        max_kl: 1e9,
+        ..PpoConfig::default()
+    };
+    cfg.validate().unwrap();
+    let at: Vec<f64> = (0..6).map(|i| cfg.learning_rate_at(i)).collect();
+    assert_eq!(at, [1e-3, 1e-3, 2.5e-4, 2.5e-4, 5e-4, 5e-4]);
+    let mut env = env::PointMass::new(64, 1);
+    let mut ppo = Ppo::new(cfg, &env);
+    // Iterations 0-3 take 20 steps each; iteration 4's first step (call 81) is taken back.
+    let mut ac = Undoing {
+        ac: LinearAc::new(),
+        calls: 0,
+        undo_at: vec![81],
+    };
+    let mut rng = Pcg64Mcg::seed_from_u64(5);
+    let mut rates = Vec::new();
+    for it in 0..8 {
+        ppo.schedule(it);
+        rates.push(
+            ppo.iteration(&mut env, &mut ac, &mut rng)
+                .unwrap()
+                .learning_rate,
+        );
+    }
+    let want = [1e-3, 1e-3, 2.5e-4, 2.5e-4, 5e-4, 2.5e-4, 3.75e-4, 5e-4];
+    assert!(
+        rates.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+        "{rates:?}"
+    );
+}
+
+/// A schedule with iterations out of order, a rate of 0, or beside the KL rule is refused,
+/// naming the key.
+#[test]
+fn a_bad_rate_schedule_is_refused() {
+    let with = |schedule: Vec<(u64, f64)>, adaptive_lr: bool| PpoConfig {
+        adaptive_lr,
+        learning_rate_schedule: schedule,
+        ..PpoConfig::default()
+    };
+    for (cfg, says) in [
+        (
+            with(vec![(5, 1e-4), (5, 2e-4)], false),
+            "iterations increasing",
+        ),
+        (with(vec![(5, 0.0)], false), "each rate > 0"),
+        (with(vec![(5, f64::NAN)], false), "each rate > 0"),
+        (with(vec![(5, 1e-4)], true), "adaptive_lr = false"),
+    ] {
+        let e = cfg.validate().expect_err("refused");
+        assert!(
+            e.contains("ppo.learning_rate_schedule") && e.contains(says),
+            "{e}"
+        );
+    }
+    with(vec![(0, 1e-4), (10, 5e-5)], false).validate().unwrap();
 }

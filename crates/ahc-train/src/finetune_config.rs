@@ -131,10 +131,13 @@ impl FinetuneConfig {
             Preset::Cpu => ("cpu", 64, 100, 3),
         };
         // Every worker must take the same minibatch steps (each one exchanges gradients):
-        // no rate adapted to a worker's own KL, and no early stop on it (`max_kl`).
+        // no rate adapted to a worker's own KL, and no early stop on it (`max_kl`). The
+        // teacher's rate schedule and symmetry augmentation are its own training's.
         let ppo = PpoConfig {
             adaptive_lr: false,
             max_kl: 0.0,
+            learning_rate_schedule: Vec::new(),
+            symmetry: false,
             ..r.ppo.clone()
         };
         Ok(Self {
@@ -173,6 +176,14 @@ impl FinetuneConfig {
                 "ppo.adaptive_lr",
                 true,
                 "must be false for fine-tuning (one actor rate for every worker)",
+            ));
+        }
+        if !self.ppo.learning_rate_schedule.is_empty() {
+            return Err(TrainError::config(
+                "ppo.learning_rate_schedule",
+                format!("{:?}", self.ppo.learning_rate_schedule),
+                "must be empty for fine-tuning (its rates are actor_learning_rate and \
+                 ppo.learning_rate)",
             ));
         }
         if self.ppo.max_kl > 0.0 {

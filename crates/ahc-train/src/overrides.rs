@@ -253,6 +253,16 @@ fn kind_of(defs: &Map<String, Value>, t: &Value) -> String {
         "integer" => "integer".into(),
         "boolean" => "bool".into(),
         "string" => "string".into(),
+        "array" if t.get("prefixItems").is_some_and(Value::is_array) => {
+            // A tuple: its items' kinds in order, `[integer, float]`.
+            let items: Vec<String> = t["prefixItems"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .map(|i| kind_of(defs, resolve(defs, i).0))
+                .collect();
+            format!("[{}]", items.join(", "))
+        }
         "array" => {
             let item = t
                 .get("items")

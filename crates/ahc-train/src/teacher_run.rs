@@ -360,6 +360,7 @@ pub fn train_until(
     for it in start..cfg.iterations {
         let mut rng = ahc_sim::rng::stream(cfg.seed, it as usize, "ppo");
         let t0 = std::time::Instant::now();
+        ppo.schedule(it);
         let st = ppo.iteration(&mut env, &mut ac, &mut rng)?;
         let wall = t0.elapsed().as_secs_f64();
         let ep = env.inner.env.drain_episodes();

@@ -52,12 +52,20 @@ fn train_lists_its_keys_with_the_overridden_values_and_trains_nothing() {
         "walk",
         "--set",
         "ppo.learning_rate=0.0005",
+        "--set",
+        "ppo.learning_rate_schedule=[[100, 1e-4]]",
         "--list-keys",
     ]);
     assert!(ok, "{err}");
     let row = |key: &str| listed_key(&out, key);
     let lr = row("ppo.learning_rate");
     assert!(lr.contains("float") && lr.contains("0.0005"), "{lr}");
+    // A list of tuples: the items' kinds in order.
+    let schedule = row("ppo.learning_rate_schedule");
+    assert!(
+        schedule.contains("[[integer, float]]") && schedule.contains("[[100, 0.0001]]"),
+        "{schedule}"
+    );
     assert!(row("num_envs").contains("integer"), "{}", row("num_envs"));
     assert!(out.lines().count() > 150, "{} keys", out.lines().count());
     assert!(

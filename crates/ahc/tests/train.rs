@@ -77,6 +77,52 @@ fn a_short_run_writes_its_directory() {
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--resume"));
 }
 
+/// `ppo.learning_rate_schedule` through the runner and across a resume: a fixed 3e-4 until
+/// the pair's iteration, the pair's rate from it on, in the logged per-iteration mean rate.
+#[test]
+fn a_rate_schedule_steps_the_logged_rate_across_a_resume() {
+    let out = scratch("schedule");
+    let o = small("recover", &out, 2)
+        .args([
+            "--set",
+            "ppo.adaptive_lr=false",
+            "--set",
+            "ppo.learning_rate=3e-4",
+        ])
+        .args(["--set", "ppo.learning_rate_schedule=[[2, 5e-5]]"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = ahc()
+        .args([
+            "train",
+            "--task",
+            "recover",
+            "--resume",
+            out.to_str().unwrap(),
+        ])
+        .args(["--iterations", "4"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "ppo/learning_rate")
+        .unwrap();
+    let rates: Vec<f64> = lines
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    let want = [3e-4, 3e-4, 5e-5, 5e-5];
+    assert_eq!(rates.len(), 4);
+    assert!(
+        rates.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+        "{rates:?}"
+    );
+}
+
 #[test]
 fn sigkill_then_resume_loses_at_most_one_interval() {
     let out = scratch("kill");
