@@ -159,14 +159,18 @@ impl TeacherPolicy {
             return Err(TrainError::run(
                 &self.run,
                 format!(
-                    "sim.upright_action_scale = {:?} over upright_band {:?}, upright_leg_band \
-                 {:?} and upright_shin_band {:?} here, {:?} over {:?}, {:?} and {:?} in the env: \
-                 a posture-dependent action scale converts between policies only when both \
-                 sides share it (up to one factor)",
+                    "sim.action_scale {} (upright {:?}) over upright_band {:?}, upright_leg_band \
+                     {:?} and upright_shin_band {:?} here, {} (upright {:?}) over {:?}, {:?} and \
+                     {:?} in the env: a posture-dependent action scale converts between \
+                     policies only when both sides share it up to one factor (the ratio of \
+                     the action scales equal to that of the upright ones); a teacher with one \
+                     cannot label for a student at a fixed scale yet",
+                    own.action_scale,
                     own.upright_action_scale,
                     own.upright_band,
                     own.upright_leg_band,
                     own.upright_shin_band,
+                    env.action_scale,
                     env.upright_action_scale,
                     env.upright_band,
                     env.upright_leg_band,

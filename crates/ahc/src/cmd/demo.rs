@@ -38,7 +38,7 @@ pub struct Args {
         num_args = 0..,
         default_values_t = [
             String::from("policies/walk-teacher"),
-            String::from("policies/recover-lineage"),
+            String::from("policies/recover-teacher"),
         ]
     )]
     shipped: Vec<String>,
