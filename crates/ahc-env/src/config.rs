@@ -319,6 +319,20 @@ fn replay_pool_size() -> usize {
     256
 }
 
+/// Which fallen-start episodes the randomization curriculum counts as successes
+/// (`recover.randomization_judge`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum RandomizationJudge {
+    /// Up at the time-out (head above 1 m), falls on the way or not.
+    #[default]
+    Stood,
+    /// The evaluation's success: up at the time-out and no fall after standing.
+    Recovered,
+}
+
 /// Which episodes the replay starts record their states from (`recover.replay_start_source`).
 #[derive(
     Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
@@ -441,6 +455,13 @@ pub struct RecoverConfig {
     /// States the `recovered` source keeps, the newest first to stay (256 by default).
     #[serde(default = "replay_pool_size")]
     pub replay_pool_size: usize,
+    /// Which fallen-start episodes the randomization curriculum counts as successes (`stood`
+    /// by default, see [`RandomizationJudge`]). Measured with `stood` (docs/results, session
+    /// 32): a teacher whose episodes ended standing in 98 % but recovered by the evaluation's
+    /// rule in 55-60 % saw the level go 0 -> 0.4 in 300 iterations while its falls after
+    /// standing per episode tripled and its nominal success fell from 0.92 to 0.27.
+    #[serde(default)]
+    pub randomization_judge: RandomizationJudge,
     /// Termination: any joint faster than this [rad/s] (HoST: 300).
     pub max_joint_speed: f64,
     /// Termination: base faster than this [m/s] (HoST: 20).
@@ -485,6 +506,7 @@ impl Default for RecoverConfig {
             replay_start_head_band: replay_head_band(),
             replay_start_source: ReplaySource::Own,
             replay_pool_size: replay_pool_size(),
+            randomization_judge: RandomizationJudge::Stood,
             max_joint_speed: 300.0,
             max_base_speed: 20.0,
             terminate_fall_after_standing: false,

@@ -12,7 +12,9 @@ use rand::Rng;
 
 use ahc_motion::MotionClip;
 
-use crate::config::{CROUCH_POSE, EnvConfig, ReplaySource, SceneKind, TaskKind};
+use crate::config::{
+    CROUCH_POSE, EnvConfig, RandomizationJudge, ReplaySource, SceneKind, TaskKind,
+};
 use crate::context::{FeetState, RobotInfo, StepContext};
 use crate::eval_scene::EvalSceneConfig;
 use crate::history::History;
@@ -150,6 +152,16 @@ impl FinishedEpisode {
     /// fall from standing on the way.
     pub fn recovered(&self) -> bool {
         self.succeeded(TaskKind::Recover) && self.falls_after_standing == 0
+    }
+
+    /// Whether the randomization curriculum counts this (fallen-start) episode as a success:
+    /// walk and recover's `stood` judge: [`Self::succeeded`]; recover's `recovered` judge:
+    /// [`Self::recovered`].
+    pub fn randomization_success(&self, task: TaskKind, judge: RandomizationJudge) -> bool {
+        match (task, judge) {
+            (TaskKind::Recover, RandomizationJudge::Recovered) => self.recovered(),
+            _ => self.succeeded(task),
+        }
     }
 }
 

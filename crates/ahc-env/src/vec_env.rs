@@ -704,7 +704,8 @@ impl VecEnv {
     }
 
     /// The success-driven curricula ([`crate::level_curriculum`]) over the episodes `done`:
-    /// the randomization level counts the fallen starts, the clip phase level the clip starts
+    /// the randomization level counts the fallen starts (recover: judged by
+    /// `recover.randomization_judge`), the clip phase level the clip starts
     /// (standing starts count for neither, nor do first, shortened episodes). A window is
     /// `num_envs` episodes.
     fn update_levels(&mut self, done: &[usize]) {
@@ -717,8 +718,9 @@ impl VecEnv {
             match ep.start {
                 _ if ep.shortened => {}
                 Start::Fallen if rand.enabled => {
-                    self.randomization
-                        .record(&rand.rule(), ep.succeeded(cfg.task), len);
+                    let success =
+                        ep.randomization_success(cfg.task, cfg.recover.randomization_judge);
+                    self.randomization.record(&rand.rule(), success, len);
                 }
                 Start::Clip if clip_on => self.clip_phase.record(&clip.rule(), ep.recovered(), len),
                 _ => {}

@@ -265,3 +265,44 @@ fn the_clip_phase_range_is_the_top_of_the_configured_one() {
     let e = bad.validate().unwrap_err().to_string();
     assert!(e.contains("recover.clip_curriculum.initial_level"), "{e}");
 }
+
+/// `recover.randomization_judge`: an episode that ended standing after a fall from standing
+/// is a success for `stood` (the default) and not for `recovered` (the evaluation's rule); a
+/// clean one is for both; the walk task ignores the judge.
+#[test]
+fn the_randomization_judge_decides_whether_a_fall_after_standing_counts() {
+    use ahc_env::config::RandomizationJudge::{Recovered, Stood};
+    use ahc_env::slot::{EpisodeEnd, FinishedEpisode, Start};
+    let episode = |falls: usize, head: f64| FinishedEpisode {
+        term_sums: Vec::new(),
+        group_sums: Vec::new(),
+        length: 500,
+        end: EpisodeEnd::TimeOut,
+        failure: None,
+        final_head_height: head,
+        distance: 0.0,
+        divergence: None,
+        shortened: false,
+        lift_force: 0.0,
+        falls_after_standing: falls,
+        start: Start::Fallen,
+        prone: Some(true),
+        first_fall_step: (falls > 0).then_some(100),
+    };
+    let judged = |ep: &FinishedEpisode, task| {
+        (
+            ep.randomization_success(task, Stood),
+            ep.randomization_success(task, Recovered),
+        )
+    };
+    assert_eq!(judged(&episode(1, 1.2), TaskKind::Recover), (true, false));
+    assert_eq!(judged(&episode(0, 1.2), TaskKind::Recover), (true, true));
+    assert_eq!(judged(&episode(0, 0.6), TaskKind::Recover), (false, false));
+    assert_eq!(judged(&episode(1, 0.0), TaskKind::Walk), (true, true));
+    assert_eq!(
+        EnvConfig::for_task(TaskKind::Recover)
+            .recover
+            .randomization_judge,
+        Stood
+    );
+}
