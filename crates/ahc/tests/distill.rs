@@ -2,8 +2,12 @@
 //! stated budget, the teachers are selected by base height, the gate's weights sum to one, and
 //! teacher runs of the wrong task are refused.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use common::column;
 
 fn ahc() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ahc"))
@@ -27,24 +31,6 @@ fn teacher(task: &str, out: &Path) {
         "{}",
         String::from_utf8_lossy(&st.stderr)
     );
-}
-
-fn column(csv: &str, name: &str) -> Vec<f64> {
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let c = header
-        .iter()
-        .position(|h| *h == name)
-        .unwrap_or_else(|| panic!("{name}"));
-    lines
-        .map(|l| {
-            l.split(',')
-                .nth(c)
-                .unwrap()
-                .parse::<f64>()
-                .unwrap_or(f64::NAN)
-        })
-        .collect()
 }
 
 #[test]

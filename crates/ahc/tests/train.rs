@@ -2,6 +2,8 @@
 //! SIGKILL mid-run loses at most one checkpoint interval and `--resume` continues; a corrupt
 //! checkpoint is a clear error.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -106,15 +108,7 @@ fn a_rate_schedule_steps_the_logged_rate_across_a_resume() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = header
-        .iter()
-        .position(|h| *h == "ppo/learning_rate")
-        .unwrap();
-    let rates: Vec<f64> = lines
-        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
-        .collect();
+    let rates = common::column(&text, "ppo/learning_rate");
     let want = [3e-4, 3e-4, 5e-5, 5e-5];
     assert_eq!(rates.len(), 4);
     assert!(
