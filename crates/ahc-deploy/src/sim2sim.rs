@@ -158,13 +158,7 @@ pub fn sim2sim_eval_configs(
         sim: trained.clone(),
         ..eval_cfg.clone()
     };
-    let mut sim = cfg.sim.clone();
-    sim.default_pose = trained.default_pose.clone();
-    sim.action_scale = trained.action_scale;
-    sim.upright_action_scale = trained.upright_action_scale;
-    sim.upright_band = trained.upright_band;
-    sim.upright_leg_band = trained.upright_leg_band;
-    sim.upright_shin_band = trained.upright_shin_band;
+    let mut sim = cfg.sim.with_actions_of(trained);
     sim.gains = trained.gains.clone();
     sim.foot_friction = cfg.friction;
     let mut randomization = eval_cfg.randomization.clone();

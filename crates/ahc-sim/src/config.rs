@@ -280,6 +280,22 @@ impl SimConfig {
         }
     }
 
+    /// These settings with `policy`'s action convention: how an action becomes joint targets
+    /// (`action_mode`, `default_pose`, `action_scale` and its posture schedule), so that a
+    /// policy trained under `policy` acts in this simulator as it was trained to.
+    pub fn with_actions_of(&self, policy: &SimConfig) -> SimConfig {
+        SimConfig {
+            action_mode: policy.action_mode,
+            default_pose: policy.default_pose.clone(),
+            action_scale: policy.action_scale,
+            upright_action_scale: policy.upright_action_scale,
+            upright_band: policy.upright_band,
+            upright_leg_band: policy.upright_leg_band,
+            upright_shin_band: policy.upright_shin_band,
+            ..self.clone()
+        }
+    }
+
     /// The joint targets `action` asks for in this config's convention, at joint positions `q`
     /// (`ActionMode`, `upright_action_scale`) and base-frame gravity direction `gravity` [rad].
     pub fn joint_targets(

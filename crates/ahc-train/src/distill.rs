@@ -33,6 +33,7 @@ use rand::seq::SliceRandom;
 
 use crate::distill_config::DistillConfig;
 use crate::distill_loss::mse_and_kl;
+use crate::label_units::{LabelUnits, LabelUnitsState};
 use crate::ppo_loss::standard_normal;
 use crate::run_setup::{
     RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, run_state_bytes,
@@ -70,6 +71,22 @@ fn gather_rows(x: &[f32], width: usize, idx: &[usize]) -> Vec<f32> {
         out.extend_from_slice(&x[i * width..(i + 1) * width]);
     }
     out
+}
+
+/// What a distillation's checkpoint keeps to resume exactly: the two pools and, per pool and
+/// teacher (`[pool][teacher]`, in `BEHAVIORS` order), the ring of label factors.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct DistillRunState {
+    envs: [EnvSnapshot; 2],
+    label_units: [[LabelUnitsState; 2]; 2],
+}
+
+/// A run state as written before the label factors were kept (the pools only).
+#[derive(serde::Deserialize)]
+#[serde(untagged)]
+enum AnyRunState {
+    Current(DistillRunState),
+    PoolsOnly([EnvSnapshot; 2]),
 }
 
 /// What a finished (or interrupted) distillation reports.
@@ -119,14 +136,27 @@ pub fn distill(
             ));
         }
     }
+    // Each teacher's actions in each pool's action units, state by state: `[pool][teacher]`.
+    let blocks = pools[0].history_dim() / ahc_env::obs::PROPRIO_DIM + 1;
+    let mut units: [[LabelUnits; 2]; 2] = {
+        let make = |pool: &TeacherEnv, t: &TeacherPolicy| {
+            LabelUnits::new(&t.cfg.env.sim, &pool.env.config().sim, n, blocks)
+                .map_err(|e| TrainError::run(&t.run, e))
+        };
+        [
+            [
+                make(&pools[0], &teachers[0])?,
+                make(&pools[0], &teachers[1])?,
+            ],
+            [
+                make(&pools[1], &teachers[0])?,
+                make(&pools[1], &teachers[1])?,
+            ],
+        ]
+    };
     // Bad input is caught above, before the run directory exists.
     let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
     let teacher_w = pools[0].actor_obs_dim();
-    // Each teacher's log std in the student's action units.
-    let teacher_ls = [
-        teachers[0].log_std_for_env(&cfg.walk_env.sim)?,
-        teachers[1].log_std_for_env(&cfg.recover_env.sim)?,
-    ];
     let student_w = pools[0].history_dim() + pools[0].env.obs_dim();
     let a = ahc_sim::NUM_JOINTS;
     let mut student = Student::new(&cfg.net, student_w, a, cfg.max_grad_norm, cfg.seed);
@@ -134,10 +164,22 @@ pub fn distill(
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_student(&mut student, &dir)?;
-        if let Some([walk, recover]) = read_run_state::<[EnvSnapshot; 2]>(&dir)? {
+        if let Some(s) = read_run_state::<AnyRunState>(&dir)? {
             let state = dir.join(RUN_STATE_FILE);
-            for (pool, s) in pools.iter_mut().zip([walk, recover]) {
+            let (envs, rings) = match s {
+                AnyRunState::Current(s) => (s.envs, Some(s.label_units)),
+                // Written before the ring was kept: the factors restart at the standing
+                // pose's, exact for teachers at fixed scales.
+                AnyRunState::PoolsOnly(envs) => (envs, None),
+            };
+            for (pool, s) in pools.iter_mut().zip(envs) {
                 pool.restore(s).map_err(TrainError::at(&state))?;
+            }
+            for (pool_units, pool_rings) in units.iter_mut().zip(rings.into_iter().flatten()) {
+                for (u, r) in pool_units.iter_mut().zip(pool_rings) {
+                    u.restore(r)
+                        .map_err(|e| TrainError::run(&state, format!("label_units: {e}")))?;
+                }
             }
         }
         eprintln!("resuming {} at iteration {start}", run.path.display());
@@ -163,6 +205,15 @@ pub fn distill(
                 student.norm.update(&rows);
                 let (mean, _) = student.infer(&rows);
                 let label = select_teacher(&pool.env.base_heights(), cfg.height_threshold);
+                // `[teacher][env]`: env -> teacher units at the state this step starts in.
+                let factors: [Vec<f64>; 2] = std::array::from_fn(|b| {
+                    let u = &units[pi][b];
+                    pool.env
+                        .slots()
+                        .iter()
+                        .map(|slot| u.factor_at(slot.sim.state()))
+                        .collect()
+                });
                 let mut target = vec![0.0f32; n * a];
                 let mut target_ls = vec![0.0f32; n * a];
                 for (b, teacher) in teachers.iter().enumerate() {
@@ -170,14 +221,20 @@ pub fn distill(
                     if idx.is_empty() {
                         continue;
                     }
-                    // Labels in the student's action units (a teacher may use another scale).
-                    let m = teacher.mean_for_env(
-                        &gather_rows(&obs_t, teacher_w, &idx),
-                        &pool.env.config().sim,
-                    )?;
+                    // Labels in the student's action units (a teacher may use another scale,
+                    // or another posture schedule: `LabelUnits`).
+                    let mut rows_t = gather_rows(&obs_t, teacher_w, &idx);
+                    for (row, &i) in rows_t.chunks_mut(teacher_w).zip(&idx) {
+                        units[pi][b].to_teacher_row(i, row);
+                    }
+                    let m = teacher.mean(&rows_t);
                     for (j, &i) in idx.iter().enumerate() {
-                        target[i * a..(i + 1) * a].copy_from_slice(&m[j * a..(j + 1) * a]);
-                        target_ls[i * a..(i + 1) * a].copy_from_slice(&teacher_ls[b]);
+                        let f = factors[b][i];
+                        let ln_f = f.ln() as f32;
+                        for k in 0..a {
+                            target[i * a + k] = (m[j * a + k] as f64 / f) as f32;
+                            target_ls[i * a + k] = teacher.log_std()[k] - ln_f;
+                        }
                     }
                 }
                 s.rows.extend_from_slice(&rows);
@@ -194,6 +251,11 @@ pub fn distill(
                 let ts = std::time::Instant::now();
                 pool.step(&actions)?;
                 sim_s += ts.elapsed().as_secs_f64();
+                for (u, f) in units[pi].iter_mut().zip(&factors) {
+                    for (i, &f) in f.iter().enumerate() {
+                        u.record(i, f);
+                    }
+                }
             }
         }
         let collect_s = t0.elapsed().as_secs_f64();
@@ -269,8 +331,11 @@ pub fn distill(
         );
         let out_of_time = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
         if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
-            let envs = [pools[0].env.snapshot()?, pools[1].env.snapshot()?];
-            save_student(&student, &run_state_bytes(&envs)?, &ckpts, it + 1)?;
+            let state = DistillRunState {
+                envs: [pools[0].env.snapshot()?, pools[1].env.snapshot()?],
+                label_units: std::array::from_fn(|p| std::array::from_fn(|b| units[p][b].state())),
+            };
+            save_student(&student, &run_state_bytes(&state)?, &ckpts, it + 1)?;
         }
         if out_of_time {
             break;

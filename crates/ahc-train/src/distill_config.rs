@@ -59,6 +59,37 @@ pub struct DistillConfig {
     pub recover_env: EnvConfig,
 }
 
+/// `pool`'s simulator settings with the student's one action convention (both pools step
+/// the student's actions alike; each teacher's labels are converted to it state by state,
+/// `crate::label_units`): the walker's scale standing, and where the recovery teacher
+/// schedules its scale by posture (`sim.upright_action_scale`), its scale lying down and its
+/// bands, so that each teacher's labels are near its own units where it labels: a walking
+/// teacher at 0.25 and the recovery recipe (1.0 lying, 0.075 standing) give a student at 1.0
+/// lying and 0.25 standing.
+fn student_sim(
+    pool: &ahc_sim::SimConfig,
+    walk: &ahc_sim::SimConfig,
+    recover: &ahc_sim::SimConfig,
+) -> ahc_sim::SimConfig {
+    let standing = walk.upright_action_scale.unwrap_or(walk.action_scale);
+    let mut sim = pool.clone();
+    sim.action_mode = walk.action_mode;
+    if recover.upright_action_scale.is_some() {
+        sim.action_scale = recover.action_scale;
+        sim.upright_action_scale = Some(standing);
+        sim.upright_band = recover.upright_band;
+        sim.upright_leg_band = recover.upright_leg_band;
+        sim.upright_shin_band = recover.upright_shin_band;
+    } else {
+        sim.action_scale = walk.action_scale;
+        sim.upright_action_scale = walk.upright_action_scale;
+        sim.upright_band = walk.upright_band;
+        sim.upright_leg_band = walk.upright_leg_band;
+        sim.upright_shin_band = walk.upright_shin_band;
+    }
+    sim
+}
+
 /// A teacher's env for stage 2: the training-time help is off: the randomization ranges are the
 /// configured ones (no curriculum) and no upward force lifts the robot.
 fn stage2_env(mut env: EnvConfig) -> EnvConfig {
@@ -102,17 +133,14 @@ impl DistillConfig {
             keep_checkpoints: keep,
             threads: 0,
             net,
-            // One action convention for the student: the fallen pool steps the student's actions
-            // at the walker's scale; the recovery teacher's labels are converted to it
-            // (`TeacherPolicy::mean_for_env`).
             recover_env: stage2_env(EnvConfig {
-                sim: ahc_sim::SimConfig {
-                    action_scale: w.env.sim.action_scale,
-                    ..r.env.sim.clone()
-                },
-                ..r.env
+                sim: student_sim(&r.env.sim, &w.env.sim, &r.env.sim),
+                ..r.env.clone()
             }),
-            walk_env: stage2_env(w.env),
+            walk_env: stage2_env(EnvConfig {
+                sim: student_sim(&w.env.sim, &w.env.sim, &r.env.sim),
+                ..w.env
+            }),
         })
     }
 
@@ -120,14 +148,15 @@ impl DistillConfig {
         self.walk_env.validate()?;
         self.recover_env.validate()?;
         let (w, r) = (&self.walk_env.sim, &self.recover_env.sim);
-        if w.action_scale != r.action_scale || w.action_mode != r.action_mode {
+        if w.posture_scale() != r.posture_scale() || w.action_mode != r.action_mode {
             return Err(TrainError::config(
-                "recover_env.sim.action_scale / action_mode",
-                format!("{} / {:?}", r.action_scale, r.action_mode),
+                "recover_env.sim.action_scale / upright_action_scale / upright bands / action_mode",
+                format!("{:?} / {:?}", r.posture_scale(), r.action_mode),
                 format!(
-                    "differ from walk_env's {} / {:?}: the student acts in both pools with one \
-                     action convention",
-                    w.action_scale, w.action_mode
+                    "differ from walk_env's {:?} / {:?}: the student acts in both pools with \
+                     one action convention",
+                    w.posture_scale(),
+                    w.action_mode
                 ),
             ));
         }

@@ -10,6 +10,7 @@
 //!   teachers into the MoE student.
 //! - [`finetune`], [`finetune_config`], [`shared_ac`], [`task_env`]: `ahc finetune`, the
 //!   task workers with their critics and discriminators, the shared actor with PCGrad.
+//! - [`label_units`]: a teacher's actions in a student env's units, state by state.
 //! - [`error`]: [`TrainError`], what every stage returns.
 //! - [`export`]: the trained student as plain data (`ahc_onnx::PolicySpec`) for deployment.
 //! - [`ppo_loss`]: action sampling and the PPO minibatch loss, shared by every actor-critic.
@@ -26,6 +27,7 @@ pub mod error;
 pub mod export;
 pub mod finetune;
 pub mod finetune_config;
+pub mod label_units;
 pub mod overrides;
 pub mod ppo_loss;
 pub mod run_setup;

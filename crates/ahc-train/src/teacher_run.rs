@@ -129,18 +129,42 @@ impl TrainConfig {
                     ppo.learning_rate = 1e-3;
                     2000 // 2.5e7 env steps
                 } else {
-                    // HoST's set-up where 2 cores allow it: its KL-adaptive rate (the
-                    // recovery std starts at 1.0, so the rule is not held at its floor as the
-                    // walker's 0.3 was) and its upward-force curriculum.
-                    env.recover.force_curriculum.enabled = true;
-                    // HoST's initial action scale, 1.0, on the paper's convention
-                    // `q_default + alpha a`: at 0.25 a kneel needs |a| of 5-9. Measured at 7e5
-                    // env steps (2 cores): alpha 0.25 -> final head height 0.09 m, the force
-                    // never lowered; 1.0 -> 0.38 m, the force lowered three times; HoST's
-                    // `q + 0.25 a` (`ActionMode::Current`) -> 0.12 m. Distillation converts
-                    // its labels to the student's 0.25 (`TeacherPolicy::mean_for_env`).
+                    // The recipe that trained `policies/recover-teacher` from scratch (KS then
+                    // KSL, docs/results sessions 28-32: 0.92 of the paper's plane trials at
+                    // 3.56e7 env steps, nominal robot; its config.toml is this preset at
+                    // seed 7). Each choice was measured against HoST's set-up there:
+                    // - HoST's initial action scale, 1.0, on the paper's convention
+                    //   `q_default + alpha a` (at 0.25 a kneel needs |a| of 5-9), scheduled by
+                    //   posture down to 0.075 standing (`sim.upright_action_scale`: standing
+                    //   still at 1.0 is a spring the policy cannot hold), the legs and shins in
+                    //   the posture; distillation converts its labels state by state
+                    //   (`crate::label_units`).
                     env.sim.action_scale = 1.0;
-                    2500 // 3.1e7 env steps
+                    env.sim.upright_action_scale = Some(0.075);
+                    env.sim.upright_leg_band = [0.6, 1.3];
+                    env.sim.upright_shin_band = Some([0.35, 0.6]);
+                    // - Starts: 20 % standing (crouched up to the deepest pose: balance first),
+                    //   40 % along the last part of the reference clips' way up (a reverse
+                    //   curriculum moves their lower end back), 20 % from the policy's own
+                    //   earlier ways up, the rest fallen.
+                    env.recover.standing_start_share = 0.2;
+                    env.recover.standing_start_crouch = 1.0;
+                    env.recover.clip_start_share = 0.4;
+                    env.recover.clip_start_phase = [0.6, 1.0];
+                    env.recover.replay_start_share = 0.2;
+                    // - No lift: HoST's upward force taught kneeling and sitting (sessions
+                    //   19-20) and the teacher rose without it.
+                    env.recover.force_curriculum.enabled = false;
+                    // - The style group's angular-velocity row at HoST's weight.
+                    env.recover.scales.insert("style_ang_vel_xy".into(), 1.0);
+                    // - A fixed rate, lowered once (3e-4 collapsed at about 1.4e7 env steps),
+                    //   no entropy bonus, mirrored samples (`ppo.symmetry`).
+                    ppo.adaptive_lr = false;
+                    ppo.learning_rate = 3e-4;
+                    ppo.learning_rate_schedule = vec![(1161, 1e-4)];
+                    ppo.entropy_coef = 0.0;
+                    ppo.symmetry = true;
+                    2900 // 3.56e7 env steps: the shipped teacher's checkpoint
                 };
                 // Both tasks: the randomization table reached through its curriculum (the full table from iteration 0 is what the walker never
                 // learned under), and no AMP: the style reward (alpha 5 x dt = 0.1 per step at

@@ -12,8 +12,21 @@ use anyhow::{Result, anyhow};
 pub enum Loaded {
     /// A teacher and the task it was trained for.
     Teacher(TeacherEval, ahc_env::TaskKind),
-    /// A distilled or fine-tuned student.
-    Student(ahc_deploy::SpecPolicy),
+    /// A distilled or fine-tuned student and the simulator settings it was trained in.
+    Student(ahc_deploy::SpecPolicy, ahc_sim::SimConfig),
+}
+
+impl Loaded {
+    /// The simulator settings to run the policy in, given the evaluation's `eval`: a teacher
+    /// by [`TeacherEval::sim_for`]; a student in `eval` with its own action convention
+    /// (`SimConfig::with_actions_of`: a student distilled from a posture-scheduled recovery
+    /// teacher acts at 1.0 lying and 0.25 standing, where the evaluation's default is 0.25).
+    pub fn sim_for(&self, eval: &ahc_sim::SimConfig) -> ahc_sim::SimConfig {
+        match self {
+            Self::Teacher(t, _) => t.sim_for(eval),
+            Self::Student(_, trained) => eval.with_actions_of(trained),
+        }
+    }
 }
 
 /// A teacher behind `EvalPolicy`.
@@ -79,6 +92,9 @@ pub fn load(run: &Path) -> Result<Loaded> {
             task,
         ));
     }
-    let (spec, _) = ahc_train::export::load_student_spec(run)?;
-    Ok(Loaded::Student(ahc_deploy::SpecPolicy::new(spec, name)))
+    let (spec, env) = ahc_train::export::load_student_spec(run)?;
+    Ok(Loaded::Student(
+        ahc_deploy::SpecPolicy::new(spec, name),
+        env.sim,
+    ))
 }

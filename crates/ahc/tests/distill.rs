@@ -19,11 +19,12 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn teacher(task: &str, out: &Path) {
+fn teacher(task: &str, out: &Path, sets: &[&str]) {
     let st = ahc()
         .args(["train", "--task", task, "--out", out.to_str().unwrap()])
         .args(["--iterations", "1", "--set", "num_envs=8"])
         .args(["--set", "ppo.steps_per_env=8", "--set", "threads=1"])
+        .args(sets.iter().flat_map(|s| ["--set", s]))
         .output()
         .unwrap();
     assert!(
@@ -41,8 +42,19 @@ fn distillation_loss_falls_on_fixed_teachers() {
         root.join("recover"),
         root.join("student"),
     );
-    teacher("walk", &walk);
-    teacher("recover", &recover);
+    teacher("walk", &walk, &[]);
+    // The recovery teacher at the walker's fixed 0.25 (a posture schedule of one value): every
+    // label in the student's units as it is, so the loss measures the fit alone. (With the
+    // preset's schedule, 1.0 lying and 0.075 standing, the student's one log std cannot follow
+    // the labels' state-dependent std: `distillation_converts_a_posture_scheduled_teacher`.)
+    teacher(
+        "recover",
+        &recover,
+        &[
+            "env.sim.action_scale=0.25",
+            "env.sim.upright_action_scale=0.25",
+        ],
+    );
 
     // Budget: 12 iterations x 2 pools x 8 envs x 16 steps = 3072 labelled states.
     let st = ahc()
@@ -112,4 +124,48 @@ fn distillation_loss_falls_on_fixed_teachers() {
         !root.join("bad").exists(),
         "nothing written for a refused run"
     );
+}
+
+/// The shipped teachers (`policies/`): the recovery teacher's scale moves with the posture
+/// (1.0 lying, 0.075 standing), the walker's is 0.25. Distillation takes them, the student
+/// acts at 1.0 lying and 0.25 standing in both pools, and over the budget the fallen pool's
+/// labels come from the recovery teacher and its loss falls.
+#[test]
+fn distillation_converts_a_posture_scheduled_teacher() {
+    let policies = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../policies");
+    let out = scratch("posture");
+    // Budget: 6 iterations x 2 pools x 32 envs x 32 steps = 12,288 labelled states.
+    let st = ahc()
+        .args(["distill", "--walk"])
+        .arg(policies.join("walk-teacher"))
+        .arg("--recover")
+        .arg(policies.join("recover-teacher"))
+        .args(["--out", out.to_str().unwrap(), "--iterations", "6"])
+        .args(["--set", "envs_per_behavior=32", "--set", "steps_per_env=32"])
+        .args(["--set", "threads=1"])
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let cfg: toml::Value =
+        toml::from_str(&std::fs::read_to_string(out.join("config.toml")).unwrap()).unwrap();
+    for pool in ["walk_env", "recover_env"] {
+        let sim = &cfg[pool]["sim"];
+        assert_eq!(sim["action_scale"].as_float(), Some(1.0), "{pool}");
+        assert_eq!(sim["upright_action_scale"].as_float(), Some(0.25), "{pool}");
+        assert_eq!(sim["upright_leg_band"][1].as_float(), Some(1.3), "{pool}");
+    }
+    let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    let share = column(&csv, "select/recover_pool/walk_teacher_share");
+    assert!(share[0] < 0.5, "fallen pool labelled by walk: {}", share[0]);
+    let lr = column(&csv, "distill/loss_recover");
+    assert_eq!(lr.len(), 6);
+    // Threshold: the recovery loss of the last two iterations below 75 % of the first two's
+    // (seeds 0-2 by hand: 230 -> 89, 362 -> 104, 397 -> 64).
+    let (first, last) = (lr[0] + lr[1], lr[4] + lr[5]);
+    assert!(last < 0.75 * first, "recovery loss {first:.3} -> {last:.3}");
+    let _ = std::fs::remove_dir_all(&out);
 }

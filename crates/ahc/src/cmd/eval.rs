@@ -56,19 +56,19 @@ impl RandomizationArg {
 /// Evaluates one run.
 pub fn evaluate(run: &std::path::Path, cfg: &EvalConfig) -> Result<EvalReport> {
     eprintln!("evaluating {}", run.display());
-    let r = match load(run)? {
-        Loaded::Teacher(mut t, task) => {
-            // A teacher whose actions do not convert to the evaluation's runs in its own sim.
-            let cfg = EvalConfig {
-                sim: t.sim_for(&cfg.sim),
-                ..cfg.clone()
-            };
-            match task {
-                ahc_env::TaskKind::Walk => run_locomotion(&cfg, &mut t),
-                ahc_env::TaskKind::Recover => run_recovery(&cfg, &mut t),
-            }
-        }
-        Loaded::Student(mut s) => run_table(cfg, &mut s),
+    let loaded = load(run)?;
+    // In the policy's own action convention (a teacher whose actions do not convert to the
+    // evaluation's runs in its own sim).
+    let cfg = EvalConfig {
+        sim: loaded.sim_for(&cfg.sim),
+        ..cfg.clone()
+    };
+    let r = match loaded {
+        Loaded::Teacher(mut t, task) => match task {
+            ahc_env::TaskKind::Walk => run_locomotion(&cfg, &mut t),
+            ahc_env::TaskKind::Recover => run_recovery(&cfg, &mut t),
+        },
+        Loaded::Student(mut s, _) => run_table(&cfg, &mut s),
     };
     r.map_err(|e| anyhow!("{}: {e}", run.display()))
 }

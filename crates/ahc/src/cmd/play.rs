@@ -468,27 +468,29 @@ pub struct Player {
     pub policy: Box<dyn EvalPolicy>,
     /// The task it plays by default (its own; recovery for a student).
     pub task: EvalTask,
-    /// The simulator settings it plays in: the evaluation's, or a teacher's own where its
-    /// actions do not convert ([`crate::policy::TeacherEval::sim_for`]).
+    /// The simulator settings it plays in: the evaluation's in the policy's own action
+    /// convention ([`crate::policy::Loaded::sim_for`]).
     pub sim: ahc_sim::SimConfig,
 }
 
 /// The policy of `run` as a [`Player`].
 pub fn load_player(run: &Path) -> Result<Player> {
     let eval = EvalConfig::default().sim;
-    Ok(match load(run)? {
+    let loaded = load(run)?;
+    let sim = loaded.sim_for(&eval);
+    Ok(match loaded {
         Loaded::Teacher(t, kind) => Player {
-            sim: t.sim_for(&eval),
+            sim,
             task: match kind {
                 ahc_env::TaskKind::Walk => EvalTask::Locomotion,
                 ahc_env::TaskKind::Recover => EvalTask::Recovery,
             },
             policy: Box::new(t),
         },
-        Loaded::Student(s) => Player {
+        Loaded::Student(s, _) => Player {
             policy: Box::new(s),
             task: EvalTask::Recovery,
-            sim: eval,
+            sim,
         },
     })
 }
