@@ -81,14 +81,6 @@ struct DistillRunState {
     label_units: [[LabelUnitsState; 2]; 2],
 }
 
-/// A run state as written before the label factors were kept (the pools only).
-#[derive(serde::Deserialize)]
-#[serde(untagged)]
-enum AnyRunState {
-    Current(DistillRunState),
-    PoolsOnly([EnvSnapshot; 2]),
-}
-
 /// What a finished (or interrupted) distillation reports.
 #[derive(Clone, Debug, Default)]
 pub struct DistillSummary {
@@ -164,14 +156,18 @@ pub fn distill(
     if start > 0 {
         let (_, dir) = ckpts.latest().expect("start > 0 means a checkpoint exists");
         load_student(&mut student, &dir)?;
-        if let Some(s) = read_run_state::<AnyRunState>(&dir)? {
+        // A run state written before the label factors were kept holds the pools only; the
+        // factors then restart at the standing pose's, exact for teachers at fixed scales.
+        // (Tried in turn: serde's untagged enums cannot buffer the RNGs' u128.)
+        let saved = match read_run_state::<DistillRunState>(&dir) {
+            Ok(s) => s.map(|s| (s.envs, Some(s.label_units))),
+            Err(current) => match read_run_state::<[EnvSnapshot; 2]>(&dir) {
+                Ok(envs) => envs.map(|envs| (envs, None)),
+                Err(_) => return Err(current),
+            },
+        };
+        if let Some((envs, rings)) = saved {
             let state = dir.join(RUN_STATE_FILE);
-            let (envs, rings) = match s {
-                AnyRunState::Current(s) => (s.envs, Some(s.label_units)),
-                // Written before the ring was kept: the factors restart at the standing
-                // pose's, exact for teachers at fixed scales.
-                AnyRunState::PoolsOnly(envs) => (envs, None),
-            };
             for (pool, s) in pools.iter_mut().zip(envs) {
                 pool.restore(s).map_err(TrainError::at(&state))?;
             }

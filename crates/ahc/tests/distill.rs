@@ -167,5 +167,29 @@ fn distillation_converts_a_posture_scheduled_teacher() {
     // (seeds 0-2 by hand: 230 -> 89, 362 -> 104, 397 -> 64).
     let (first, last) = (lr[0] + lr[1], lr[4] + lr[5]);
     assert!(last < 0.75 * first, "recovery loss {first:.3} -> {last:.3}");
+    // It resumes from its run state (the pools and the label factors).
+    let st = ahc()
+        .args([
+            "distill",
+            "--resume",
+            out.to_str().unwrap(),
+            "--iterations",
+            "7",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    assert_eq!(
+        column(
+            &std::fs::read_to_string(out.join("metrics.csv")).unwrap(),
+            "distill/loss_recover"
+        )
+        .len(),
+        7
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
