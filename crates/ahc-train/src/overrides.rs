@@ -343,7 +343,9 @@ mod tests {
         assert!(h.doc.contains("N m"), "{h:?}");
         // Maps: the entries a config holds one by one, an empty one as KEY.<name>.
         assert_eq!(get("env.recover.group_weights.task").kind, "float");
-        assert!(get("env.recover.scales.<name>").doc.contains("term name"));
+        // (The recover preset sets one scale: listed by name, the walk scales empty.)
+        assert_eq!(get("env.recover.scales.style_ang_vel_xy").default, "1.0");
+        assert!(get("env.walk.scales.<name>").doc.contains("term name"));
         // No key twice; and --set takes every listed key with its own default back.
         let mut names: Vec<&str> = keys.iter().map(|k| k.key.as_str()).collect();
         names.sort_unstable();

@@ -19,6 +19,15 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// Fails the test with the command's stderr unless it succeeded.
+fn succeeded(st: &std::process::Output) {
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+}
+
 fn teacher(task: &str, out: &Path, sets: &[&str]) {
     let st = ahc()
         .args(["train", "--task", task, "--out", out.to_str().unwrap()])
@@ -27,11 +36,7 @@ fn teacher(task: &str, out: &Path, sets: &[&str]) {
         .args(sets.iter().flat_map(|s| ["--set", s]))
         .output()
         .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    succeeded(&st);
 }
 
 #[test]
@@ -69,11 +74,7 @@ fn distillation_loss_falls_on_fixed_teachers() {
         .args(["--set", "steps_per_env=16", "--set", "threads=1"])
         .output()
         .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    succeeded(&st);
     let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     let lw = column(&csv, "distill/loss_walk");
     let lr = column(&csv, "distill/loss_recover");
@@ -145,11 +146,7 @@ fn distillation_converts_a_posture_scheduled_teacher() {
         .args(["--set", "threads=1"])
         .output()
         .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    succeeded(&st);
     let cfg: toml::Value =
         toml::from_str(&std::fs::read_to_string(out.join("config.toml")).unwrap()).unwrap();
     for pool in ["walk_env", "recover_env"] {
@@ -178,11 +175,7 @@ fn distillation_converts_a_posture_scheduled_teacher() {
         ])
         .output()
         .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    succeeded(&st);
     assert_eq!(
         column(
             &std::fs::read_to_string(out.join("metrics.csv")).unwrap(),
