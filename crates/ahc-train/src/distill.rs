@@ -194,6 +194,7 @@ pub fn distill(
         let mut s = Samples::default();
         let mut sim_s = 0.0;
         let log_std_s = student.log_std();
+        let driven = cfg.teacher_driven_envs(it);
         for _ in 0..cfg.steps_per_env {
             for (pi, pool) in pools.iter_mut().enumerate() {
                 let obs_t = pool.actor_obs().to_vec(); // [n, teacher_w]
@@ -244,6 +245,8 @@ pub fn distill(
                         *v += log_std_s[j % a].exp() * standard_normal(&mut rng);
                     }
                 }
+                // DAgger's beta: the first `driven` envs act with their teacher's label.
+                actions[..driven * a].copy_from_slice(&target[..driven * a]);
                 let ts = std::time::Instant::now();
                 pool.step(&actions)?;
                 sim_s += ts.elapsed().as_secs_f64();
@@ -304,6 +307,10 @@ pub fn distill(
         }
         let steps = (2 * n * cfg.steps_per_env) as f64;
         let total = t0.elapsed().as_secs_f64();
+        row.insert(
+            "distill/teacher_action_share".into(),
+            driven as f64 / n as f64,
+        );
         row.insert("perf/steps_per_second".into(), steps / total);
         row.insert("perf/simulation_seconds".into(), sim_s);
         row.insert("perf/inference_seconds".into(), collect_s - sim_s);

@@ -43,6 +43,18 @@ pub struct DistillConfig {
     pub height_threshold: f32,
     /// The student acts with a sample of its Gaussian (true) or its mean (false).
     pub sample_actions: bool,
+    /// DAgger's mixing (Ross et al. 2011), beta: the share of each pool's envs (the first
+    /// `round(beta * envs_per_behavior)`) that act with their labelling teacher's mean
+    /// (converted to the student's units) instead of the student's action, so that the
+    /// student is also labelled along the teachers' own trajectories (a stand-up the student
+    /// cannot yet do). Beta falls linearly from this value at iteration 0 to 0 at
+    /// `teacher_action_iterations`. 0 (default): the student always acts (the paper's
+    /// Algorithm 1).
+    #[serde(default)]
+    pub teacher_action_share: f64,
+    /// Iterations over which `teacher_action_share` falls to 0.
+    #[serde(default)]
+    pub teacher_action_iterations: u64,
     /// Gradient-norm clip.
     pub max_grad_norm: f32,
     /// Iterations between checkpoints.
@@ -99,6 +111,20 @@ fn stage2_env(mut env: EnvConfig) -> EnvConfig {
 }
 
 impl DistillConfig {
+    /// DAgger's beta at iteration `it`: `teacher_action_share` falling linearly to 0 at
+    /// `teacher_action_iterations`.
+    pub fn teacher_action_share_at(&self, it: u64) -> f64 {
+        if it >= self.teacher_action_iterations {
+            return 0.0;
+        }
+        self.teacher_action_share * (1.0 - it as f64 / self.teacher_action_iterations as f64)
+    }
+
+    /// The number of a pool's envs that act with their teacher at iteration `it`.
+    pub fn teacher_driven_envs(&self, it: u64) -> usize {
+        (self.teacher_action_share_at(it) * self.envs_per_behavior as f64).round() as usize
+    }
+
     /// A preset for the two teacher runs (their envs are read from their `config.toml`).
     pub fn preset(preset: Preset, walk: &Path, recover: &Path) -> Result<Self> {
         let w: TrainConfig = read_config(walk)?;
@@ -128,6 +154,8 @@ impl DistillConfig {
             kl_coef: 0.5,
             height_threshold: 0.5,
             sample_actions: false,
+            teacher_action_share: 0.0,
+            teacher_action_iterations: 0,
             max_grad_norm: 1.0,
             checkpoint_every: 20,
             keep_checkpoints: keep,
@@ -178,6 +206,20 @@ impl DistillConfig {
                      steps_per_env)",
                     2 * self.envs_per_behavior * self.steps_per_env
                 ),
+            ));
+        }
+        if !(0.0..=1.0).contains(&self.teacher_action_share) {
+            return Err(TrainError::config(
+                "teacher_action_share",
+                self.teacher_action_share,
+                "must be in [0, 1]",
+            ));
+        }
+        if self.teacher_action_share > 0.0 && self.teacher_action_iterations == 0 {
+            return Err(TrainError::config(
+                "teacher_action_iterations",
+                0,
+                "must be > 0 when teacher_action_share > 0 (the iterations over which it falls to 0)",
             ));
         }
         let nonneg = [("mse_coef", self.mse_coef), ("kl_coef", self.kl_coef)];

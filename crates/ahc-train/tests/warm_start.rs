@@ -14,7 +14,9 @@ fn tiny(scale: f64) -> TrainConfig {
     cfg.ppo.steps_per_env = 4;
     cfg.iterations = 1;
     cfg.threads = 1;
+    // A fixed scale (the preset schedules it by posture: 1.0 lying, 0.075 upright).
     cfg.env.sim.action_scale = scale;
+    cfg.env.sim.upright_action_scale = None;
     cfg
 }
 

@@ -186,3 +186,97 @@ fn distillation_converts_a_posture_scheduled_teacher() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The bytes of the newest checkpoint's run state (the pools and the label factors) under
+/// `run`.
+fn run_state(run: &Path) -> Vec<u8> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(run.join("checkpoints"))
+        .unwrap()
+        .map(|e| e.unwrap().path().join("run_state.cbor"))
+        .filter(|p| p.exists())
+        .collect();
+    found.sort();
+    std::fs::read(found.last().expect("a checkpoint with a run state")).unwrap()
+}
+
+/// DAgger's beta (`teacher_action_share`): envs driven by their teacher follow the teachers'
+/// trajectories whatever the student learns, so two students trained at learning rates a
+/// hundred times apart leave the pools in the same state at beta 1 and in different states
+/// at beta 0; the logged share falls linearly.
+#[test]
+fn teacher_driven_envs_follow_the_teachers_whatever_the_student() {
+    let root = scratch("beta");
+    let (walk, recover) = (root.join("walk"), root.join("recover"));
+    teacher("walk", &walk, &[]);
+    teacher(
+        "recover",
+        &recover,
+        &[
+            "env.sim.action_scale=0.25",
+            "env.sim.upright_action_scale=0.25",
+        ],
+    );
+    let distill = |name: &str, share: &str, over: &str, lr: &str| {
+        let out = root.join(name);
+        let st = ahc()
+            .args(["distill", "--walk", walk.to_str().unwrap()])
+            .args(["--recover", recover.to_str().unwrap()])
+            .args(["--out", out.to_str().unwrap(), "--iterations", "3"])
+            .args(["--set", "envs_per_behavior=8", "--set", "steps_per_env=8"])
+            .args([
+                "--set",
+                "threads=1",
+                "--set",
+                &format!("learning_rate={lr}"),
+            ])
+            .args(["--set", &format!("teacher_action_share={share}")])
+            .args(["--set", &format!("teacher_action_iterations={over}")])
+            .output()
+            .unwrap();
+        succeeded(&st);
+        out
+    };
+    let share = |run: &Path| {
+        column(
+            &std::fs::read_to_string(run.join("metrics.csv")).unwrap(),
+            "distill/teacher_action_share",
+        )
+    };
+    // Over 1000 iterations beta stays above 0.99: all 8 envs of each pool teacher-driven.
+    let (a, b) = (
+        distill("a", "1", "1000", "1e-3"),
+        distill("b", "1", "1000", "1e-1"),
+    );
+    assert_eq!(share(&a), vec![1.0; 3]);
+    assert!(
+        run_state(&a) == run_state(&b),
+        "beta 1: the pools' states depend on the student"
+    );
+    let (c, d) = (
+        distill("c", "0", "0", "1e-3"),
+        distill("d", "0", "0", "1e-1"),
+    );
+    assert_eq!(share(&c), vec![0.0; 3]);
+    assert!(
+        run_state(&c) != run_state(&d),
+        "beta 0: the pools' states do not depend on the student"
+    );
+    // Falling linearly over 10 iterations: round(8 x (1 - it / 10)) of 8 envs: 8, 7 (7.2), 6
+    // (6.4).
+    assert_eq!(
+        share(&distill("e", "1", "10", "1e-3")),
+        vec![1.0, 0.875, 0.75]
+    );
+    // A share outside [0, 1] is refused, naming the key.
+    let st = ahc()
+        .args(["distill", "--walk", walk.to_str().unwrap()])
+        .args(["--recover", recover.to_str().unwrap()])
+        .args(["--out", root.join("bad").to_str().unwrap()])
+        .args(["--set", "teacher_action_share=1.5"])
+        .output()
+        .unwrap();
+    assert!(!st.status.success());
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(err.contains("teacher_action_share"), "{err}");
+    let _ = std::fs::remove_dir_all(&root);
+}
