@@ -9,6 +9,7 @@ use ahc_nn::NetConfig;
 use serde::{Deserialize, Serialize};
 
 use crate::run_setup::read_config;
+use crate::teacher_policy::trained_randomization_level;
 use crate::teacher_run::{Preset, TrainConfig};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -102,10 +103,19 @@ fn student_sim(
     sim
 }
 
-/// A teacher's env for stage 2: the training-time help is off: the randomization ranges are the
-/// configured ones (no curriculum) and no upward force lifts the robot.
-fn stage2_env(mut env: EnvConfig) -> EnvConfig {
-    env.randomization.curriculum.enabled = false;
+/// A teacher's env for stage 2 (the paper: "the same domain randomization as the
+/// behavior-specific policy training"): the randomization at `level`, the level its teacher
+/// trained at last, held there (the curriculum on at that level with a step of 0; a teacher
+/// trained without the curriculum gives the configured ranges, level 1); no upward force
+/// lifts the robot. (Before session 35 the curriculum was switched off here, which put both
+/// pools at the full ranges, level 1: the shipped recovery teacher, trained to level 0.1,
+/// then stood up in 8 % of the fallen pool's episodes instead of about 90 %.)
+fn stage2_env(mut env: EnvConfig, level: f64) -> EnvConfig {
+    let cur = &mut env.randomization.curriculum;
+    if cur.enabled {
+        cur.initial_level = level;
+        cur.step = 0.0;
+    }
     env.recover.force_curriculum.enabled = false;
     env
 }
@@ -161,14 +171,20 @@ impl DistillConfig {
             keep_checkpoints: keep,
             threads: 0,
             net,
-            recover_env: stage2_env(EnvConfig {
-                sim: student_sim(&r.env.sim, &w.env.sim, &r.env.sim),
-                ..r.env.clone()
-            }),
-            walk_env: stage2_env(EnvConfig {
-                sim: student_sim(&w.env.sim, &w.env.sim, &r.env.sim),
-                ..w.env
-            }),
+            recover_env: stage2_env(
+                EnvConfig {
+                    sim: student_sim(&r.env.sim, &w.env.sim, &r.env.sim),
+                    ..r.env.clone()
+                },
+                trained_randomization_level(recover)?,
+            ),
+            walk_env: stage2_env(
+                EnvConfig {
+                    sim: student_sim(&w.env.sim, &w.env.sim, &r.env.sim),
+                    ..w.env
+                },
+                trained_randomization_level(walk)?,
+            ),
         })
     }
 

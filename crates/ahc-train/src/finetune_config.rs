@@ -126,6 +126,10 @@ impl FinetuneConfig {
         let (mut walk_env, mut recover_env) = (d.walk_env.clone(), d.recover_env.clone());
         walk_env.scene = SceneKind::Grid;
         recover_env.scene = SceneKind::Grid;
+        // Distillation holds each pool's randomization at its teacher's last level (a step of
+        // 0); fine-tuning moves it on from there with the teacher's own curriculum step.
+        walk_env.randomization.curriculum.step = w.env.randomization.curriculum.step;
+        recover_env.randomization.curriculum.step = r.env.randomization.curriculum.step;
         let (name, envs, iterations, keep) = match preset {
             Preset::Paper => ("paper", 4096, 5000, 5),
             Preset::Cpu => ("cpu", 64, 100, 3),

@@ -31,6 +31,27 @@ pub struct TeacherPolicy {
     log_std: Vec<f32>,
 }
 
+/// The curricula's state saved with a teacher checkpoint (`dir/curriculum.json`).
+fn curriculum_state(dir: &Path) -> Result<ahc_env::vec_env::CurriculumState> {
+    let path = dir.join("curriculum.json");
+    let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
+    serde_json::from_slice(&bytes).map_err(TrainError::at(&path))
+}
+
+/// The randomization level the teacher run `run` trained at last, in [0, 1]: its newest
+/// complete checkpoint's where its randomization curriculum was on, else 1 (the configured
+/// ranges throughout).
+pub fn trained_randomization_level(run: &Path) -> Result<f64> {
+    let cfg: TrainConfig = read_config(run)?;
+    if !cfg.env.randomization.curriculum.enabled {
+        return Ok(1.0);
+    }
+    let (_, dir) = Checkpoints::new(run, 0)
+        .latest()
+        .ok_or_else(|| TrainError::run(run, "no complete checkpoint"))?;
+    Ok(curriculum_state(&dir)?.randomization_level)
+}
+
 impl TeacherPolicy {
     /// Loads the newest complete checkpoint of the teacher run `run`; errors name the file.
     pub fn load(run: &Path) -> Result<Self> {
@@ -48,11 +69,7 @@ impl TeacherPolicy {
         // HoST's action bound moves the action scale while the teacher trains: the checkpoint
         // records the one its actor was trained to (mean over the envs).
         if cfg.env.recover.force_curriculum.action_scale_step > 0.0 {
-            let path = dir.join("curriculum.json");
-            let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
-            let state: ahc_env::vec_env::CurriculumState =
-                serde_json::from_slice(&bytes).map_err(TrainError::at(&path))?;
-            if let Some(alpha) = state.action_scale {
+            if let Some(alpha) = curriculum_state(&dir)?.action_scale {
                 cfg.env.sim.action_scale = alpha;
             }
         }

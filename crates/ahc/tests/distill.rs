@@ -84,18 +84,21 @@ fn distillation_loss_falls_on_fixed_teachers() {
     // Threshold: the loss over the last two iterations is below 75 % of the first two.
     assert!(last < 0.75 * first, "loss {first:.4} -> {last:.4}");
 
-    // The standing pool starts standing (walking teacher), the fallen pool fallen (recovery).
+    // The standing pool starts standing (walking teacher); the recovery pool's starts are
+    // fallen, crouched or part-way up a stand-up clip (the cpu preset's mix), so fewer of its
+    // states are above the threshold.
     let w_share = column(&csv, "select/walk_pool/walk_teacher_share");
     let r_share = column(&csv, "select/recover_pool/walk_teacher_share");
     assert!(
-        w_share[0] > 0.5,
+        w_share[0] > 0.9,
         "standing pool labelled by walk: {}",
         w_share[0]
     );
     assert!(
-        r_share[0] < 0.5,
-        "fallen pool labelled by walk: {}",
-        r_share[0]
+        r_share[0] < 0.8 * w_share[0],
+        "recovery pool labelled by walk: {} (standing pool {})",
+        r_share[0],
+        w_share[0]
     );
 
     // The gate's mean weights per behavior sum to one.
@@ -155,9 +158,23 @@ fn distillation_converts_a_posture_scheduled_teacher() {
         assert_eq!(sim["upright_action_scale"].as_float(), Some(0.25), "{pool}");
         assert_eq!(sim["upright_leg_band"][1].as_float(), Some(1.3), "{pool}");
     }
+    // Each pool's randomization is held at the level its teacher trained at last (their
+    // checkpoints' curriculum.json: walk 0.4, recover 0.1), not the full ranges.
+    for (pool, level) in [("walk_env", 0.4), ("recover_env", 0.1)] {
+        let cur = &cfg[pool]["randomization"]["curriculum"];
+        assert_eq!(cur["enabled"].as_bool(), Some(true), "{pool}");
+        assert_eq!(cur["initial_level"].as_float(), Some(level), "{pool}");
+        assert_eq!(cur["step"].as_float(), Some(0.0), "{pool}");
+    }
     let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     let share = column(&csv, "select/recover_pool/walk_teacher_share");
-    assert!(share[0] < 0.5, "fallen pool labelled by walk: {}", share[0]);
+    let standing = column(&csv, "select/walk_pool/walk_teacher_share");
+    assert!(
+        share[0] < 0.8 * standing[0],
+        "recovery pool labelled by walk: {} (standing pool {})",
+        share[0],
+        standing[0]
+    );
     let lr = column(&csv, "distill/loss_recover");
     assert_eq!(lr.len(), 6);
     // Threshold: the recovery loss of the last two iterations below 75 % of the first two's
