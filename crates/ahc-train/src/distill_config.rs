@@ -40,7 +40,12 @@ pub struct DistillConfig {
     /// Weight of KL(pi_student || pi_teacher) (paper: 0.5).
     pub kl_coef: f32,
     /// A state whose base is higher than this above the ground [m] is labelled by the walking
-    /// teacher, else by the recovery teacher (paper: 0.5).
+    /// teacher, else by the recovery teacher. The paper: 0.5; here 0.6 in both presets: with the
+    /// shipped teachers acting themselves in the pools (`teacher_action_share = 1`), the
+    /// fallen pool's episodes ended standing in 18 % at 0.5 (the walking teacher takes over
+    /// mid-squat and cannot finish the stand-up), 100 % at 0.6 and 0.7; at 0.7 the walking
+    /// pool's own states fell below it 2.6 % of the time (0.007 % at 0.6). docs/results,
+    /// session 35.
     pub height_threshold: f32,
     /// The student acts with a sample of its Gaussian (true) or its mean (false).
     pub sample_actions: bool,
@@ -162,7 +167,7 @@ impl DistillConfig {
             learning_rate: 1e-3,
             mse_coef: 0.1,
             kl_coef: 0.5,
-            height_threshold: 0.5,
+            height_threshold: 0.6,
             sample_actions: false,
             teacher_action_share: 0.0,
             teacher_action_iterations: 0,
