@@ -39,6 +39,7 @@ pub struct Args {
         default_values_t = [
             String::from("policies/walk-teacher"),
             String::from("policies/recover-teacher"),
+            String::from("policies/student"),
         ]
     )]
     shipped: Vec<String>,
