@@ -39,6 +39,23 @@ fn teacher(task: &str, out: &Path, sets: &[&str]) {
     succeeded(&st);
 }
 
+/// Two one-iteration teachers; the recovery one at the walker's fixed 0.25 (a posture
+/// schedule of one value): every label in the student's units as it is, so a loss measures
+/// the fit alone. (With the preset's schedule, 1.0 lying and 0.075 standing, the student's one
+/// log std cannot follow the labels' state-dependent std:
+/// `distillation_converts_a_posture_scheduled_teacher`.)
+fn fixed_scale_teachers(walk: &Path, recover: &Path) {
+    teacher("walk", walk, &[]);
+    teacher(
+        "recover",
+        recover,
+        &[
+            "env.sim.action_scale=0.25",
+            "env.sim.upright_action_scale=0.25",
+        ],
+    );
+}
+
 #[test]
 fn distillation_loss_falls_on_fixed_teachers() {
     let root = scratch("falls");
@@ -47,19 +64,7 @@ fn distillation_loss_falls_on_fixed_teachers() {
         root.join("recover"),
         root.join("student"),
     );
-    teacher("walk", &walk, &[]);
-    // The recovery teacher at the walker's fixed 0.25 (a posture schedule of one value): every
-    // label in the student's units as it is, so the loss measures the fit alone. (With the
-    // preset's schedule, 1.0 lying and 0.075 standing, the student's one log std cannot follow
-    // the labels' state-dependent std: `distillation_converts_a_posture_scheduled_teacher`.)
-    teacher(
-        "recover",
-        &recover,
-        &[
-            "env.sim.action_scale=0.25",
-            "env.sim.upright_action_scale=0.25",
-        ],
-    );
+    fixed_scale_teachers(&walk, &recover);
 
     // Budget: 12 iterations x 2 pools x 8 envs x 16 steps = 3072 labelled states.
     let st = ahc()
@@ -224,15 +229,7 @@ fn run_state(run: &Path) -> Vec<u8> {
 fn teacher_driven_envs_follow_the_teachers_whatever_the_student() {
     let root = scratch("beta");
     let (walk, recover) = (root.join("walk"), root.join("recover"));
-    teacher("walk", &walk, &[]);
-    teacher(
-        "recover",
-        &recover,
-        &[
-            "env.sim.action_scale=0.25",
-            "env.sim.upright_action_scale=0.25",
-        ],
-    );
+    fixed_scale_teachers(&walk, &recover);
     let distill = |name: &str, share: &str, over: &str, lr: &str| {
         let out = root.join(name);
         let st = ahc()
