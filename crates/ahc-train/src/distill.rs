@@ -297,6 +297,17 @@ pub fn distill(
                 format!("{name}_pool/episode/final_head_height"),
                 nan_if_none(ep.mean_final_head_height),
             );
+            // The recovery evaluation's rule (up at the time-out, no fall after standing on
+            // the way), which `stood_share` does not see: a student that rises, falls back to
+            // a kneel and half-rises again counts as stood.
+            row.insert(
+                format!("{name}_pool/episode/recovered_share"),
+                nan_if_none(ep.recovered_share),
+            );
+            row.insert(
+                format!("{name}_pool/episode/falls_after_standing"),
+                nan_if_none(ep.mean_falls_after_standing),
+            );
             row.insert(
                 format!("{name}_pool/episode_term/track_lin_vel"),
                 ep.term_means

@@ -180,6 +180,16 @@ fn distillation_converts_a_posture_scheduled_teacher() {
         share[0],
         standing[0]
     );
+    // The evaluation's rule is logged beside `stood_share`: a recovered episode stood.
+    let stood = column(&csv, "recover_pool/episode/stood_share");
+    let recovered = column(&csv, "recover_pool/episode/recovered_share");
+    for (s, r) in stood.iter().zip(&recovered) {
+        assert_eq!(s.is_nan(), r.is_nan(), "stood {s}, recovered {r}");
+        assert!(
+            s.is_nan() || (0.0..=*s).contains(r),
+            "stood {s}, recovered {r}"
+        );
+    }
     let lr = column(&csv, "distill/loss_recover");
     assert_eq!(lr.len(), 6);
     // Threshold: the recovery loss of the last two iterations below 75 % of the first two's
@@ -245,6 +255,9 @@ fn teacher_driven_envs_follow_the_teachers_whatever_the_student() {
             ])
             .args(["--set", &format!("teacher_action_share={share}")])
             .args(["--set", &format!("teacher_action_iterations={over}")])
+            // 0.2 s recovery episodes (0.05 s unactuated): some end within the budget.
+            .args(["--set", "recover_env.recover.episode_length=0.2"])
+            .args(["--set", "recover_env.recover.unactuated=0.05"])
             .output()
             .unwrap();
         succeeded(&st);
@@ -275,6 +288,29 @@ fn teacher_driven_envs_follow_the_teachers_whatever_the_student() {
         run_state(&c) != run_state(&d),
         "beta 0: the pools' states do not depend on the student"
     );
+    // The recovery evaluation's rule is logged beside `stood_share` once episodes end: a
+    // recovered episode stood.
+    let csv = std::fs::read_to_string(a.join("metrics.csv")).unwrap();
+    let count = column(&csv, "recover_pool/episode/count");
+    let stood = column(&csv, "recover_pool/episode/stood_share");
+    let recovered = column(&csv, "recover_pool/episode/recovered_share");
+    let falls = column(&csv, "recover_pool/episode/falls_after_standing");
+    assert!(
+        count.iter().any(|c| *c > 0.0),
+        "no episode ended: {count:?}"
+    );
+    for (i, c) in count.iter().enumerate() {
+        let (s, r, f) = (stood[i], recovered[i], falls[i]);
+        let ok = if *c > 0.0 {
+            (0.0..=s).contains(&r) && f >= 0.0
+        } else {
+            r.is_nan() && f.is_nan()
+        };
+        assert!(
+            ok,
+            "iteration {i}: {c} episodes, stood {s}, recovered {r}, falls {f}"
+        );
+    }
     // Falling linearly over 10 iterations: round(8 x (1 - it / 10)) of 8 envs: 8, 7 (7.2), 6
     // (6.4).
     assert_eq!(
