@@ -119,6 +119,24 @@ impl PostureScale {
         }
         self.alpha + (up - self.alpha) * w
     }
+
+    /// `self.at(x) / other.at(x)` where that is one number for every state: both scales
+    /// fixed, or the same schedule (the same bands) with the upright scales in the ratio of
+    /// the lying ones. `None` where the ratio moves with the posture.
+    pub fn ratio_everywhere(&self, other: &PostureScale) -> Option<f64> {
+        let r = self.alpha / other.alpha;
+        let same = match (self.upright, other.upright) {
+            (None, None) => true,
+            (Some(a), Some(b)) => {
+                self.tilt_band == other.tilt_band
+                    && self.leg_band == other.leg_band
+                    && self.shin_band == other.shin_band
+                    && ((a / b) - r).abs() < 1e-12
+            }
+            _ => false,
+        };
+        same.then_some(r)
+    }
 }
 
 /// RMS deviation [rad] of the leg joints (hip, knee, ankle: 12 of the 20) of `q` from
@@ -213,5 +231,47 @@ mod tests {
         decode_action(&default_q, 0.25, &action, &mut target);
         // 0.1 + 0.25 * 2 = 0.6 rad
         assert!(target.iter().all(|t| (t - 0.6).abs() < 1e-12));
+    }
+
+    /// One factor between two action conventions exists only where it holds at every state;
+    /// checked against `at` on lying and standing states.
+    #[test]
+    fn a_ratio_everywhere_holds_at_every_state_or_is_none() {
+        let fixed = |alpha| PostureScale {
+            alpha,
+            upright: None,
+            tilt_band: [0.5, 0.9],
+            leg_band: [0.6, 1.3],
+            shin_band: Some([0.35, 0.6]),
+        };
+        let scheduled = |alpha, up| PostureScale {
+            upright: Some(up),
+            ..fixed(alpha)
+        };
+        let dq = [0.0; NUM_JOINTS];
+        let states = [[0.0, 0.0, -1.0], [0.0, -1.0, 0.0], [0.6, 0.0, -0.8]];
+        let holds = |a: &PostureScale, b: &PostureScale, r: f64| {
+            states
+                .iter()
+                .all(|g| (a.at(&dq, &dq, g) / b.at(&dq, &dq, g) - r).abs() < 1e-12)
+        };
+        let (a, b) = (fixed(1.0), fixed(0.25));
+        assert_eq!(a.ratio_everywhere(&b), Some(4.0));
+        assert!(holds(&a, &b, 4.0));
+        let (a, b) = (scheduled(1.0, 0.1), scheduled(0.5, 0.05));
+        assert_eq!(a.ratio_everywhere(&b), Some(2.0));
+        assert!(holds(&a, &b, 2.0));
+        // The recovery recipe against a student at 1.0 lying and 0.25 standing: 1 lying,
+        // 0.3 standing, no one factor.
+        let (a, b) = (scheduled(1.0, 0.075), scheduled(1.0, 0.25));
+        assert_eq!(a.ratio_everywhere(&b), None);
+        assert!(!holds(&a, &b, 1.0));
+        // A schedule against a fixed scale, or the same scales over other bands: none.
+        assert_eq!(scheduled(1.0, 0.25).ratio_everywhere(&fixed(1.0)), None);
+        let other_band = PostureScale {
+            tilt_band: [0.4, 0.9],
+            ..scheduled(1.0, 0.25)
+        };
+        assert_eq!(scheduled(1.0, 0.25).ratio_everywhere(&other_band), None);
     }
 }

@@ -22,6 +22,27 @@ use ahc_sim::pd::PostureScale;
 use ahc_sim::{ActionMode, NUM_JOINTS, RobotState, SimConfig};
 use serde::{Deserialize, Serialize};
 
+/// Whether a policy trained at `teacher`'s action convention can act in `env`'s through the
+/// joint targets at all: both decode as `q_default + s(x) a` (`ActionMode::Default`) around
+/// the same default pose. Errors as text naming the settings.
+pub fn check_convertible(teacher: &SimConfig, env: &SimConfig) -> Result<(), String> {
+    if teacher.action_mode != ActionMode::Default || env.action_mode != ActionMode::Default {
+        return Err(format!(
+            "sim.action_mode {:?} (teacher) / {:?} (env): actions relative to the current \
+             joint positions cannot be converted between policies; use \"default\"",
+            teacher.action_mode, env.action_mode
+        ));
+    }
+    if teacher.default_q() != env.default_q() {
+        return Err(
+            "sim.default_pose differs between the teacher and the env: their actions \
+             are not multiples of each other"
+                .into(),
+        );
+    }
+    Ok(())
+}
+
 /// One teacher's conversion into one pool's action units.
 #[derive(Clone, Debug)]
 pub struct LabelUnits {
@@ -52,20 +73,7 @@ impl LabelUnits {
         n: usize,
         blocks: usize,
     ) -> Result<Self, String> {
-        if teacher.action_mode != ActionMode::Default || env.action_mode != ActionMode::Default {
-            return Err(format!(
-                "sim.action_mode {:?} (teacher) / {:?} (env): actions relative to the current \
-                 joint positions cannot be converted between policies; use \"default\"",
-                teacher.action_mode, env.action_mode
-            ));
-        }
-        if teacher.default_q() != env.default_q() {
-            return Err(
-                "sim.default_pose differs between the teacher and the env: their actions \
-                 are not multiples of each other"
-                    .into(),
-            );
-        }
+        check_convertible(teacher, env)?;
         let mut units = Self {
             teacher: teacher.posture_scale(),
             env: env.posture_scale(),

@@ -137,51 +137,28 @@ impl TeacherPolicy {
         &self.log_std
     }
 
-    /// `action_scale` of an env (its `sim.action_scale`) over the teacher's own: the factor that
-    /// turns a teacher action into that env's units (both `q_default + alpha a`, so the same
-    /// joint target). Errors when either side acts relative to the current joint positions
-    /// (`ActionMode::Current` or `Offset`), which has no such factor.
+    /// The teacher's action scale over an env's (their `sim.posture_scale()`s) where that is one
+    /// factor at every state: it turns a teacher action into that env's units (both
+    /// `q_default + s(x) a`, so the same joint target). Errors when either side acts relative
+    /// to the current joint positions (`ActionMode::Current` or `Offset`), when the default
+    /// poses differ ([`crate::label_units::check_convertible`]), or when the ratio moves with
+    /// the posture ([`ahc_sim::pd::PostureScale::ratio_everywhere`]).
     pub fn scale_ratio(&self, env: &ahc_sim::SimConfig) -> Result<f64> {
         let own = &self.cfg.env.sim;
-        if own.action_mode != ahc_sim::ActionMode::Default
-            || env.action_mode != ahc_sim::ActionMode::Default
-        {
-            return Err(TrainError::run(
-                &self.run,
-                format!(
-                    "actions relative to the current joint positions (sim.action_mode = {:?}) \
-                     cannot be converted between policies; use \"default\"",
-                    if own.action_mode == ahc_sim::ActionMode::Default {
-                        env.action_mode
-                    } else {
-                        own.action_mode
-                    }
-                ),
-            ));
-        }
-        let r = own.action_scale / env.action_scale;
-        // A posture-dependent scale converts by one factor only when both sides move the same
-        // way over the same band.
-        let same_schedule = match (own.upright_action_scale, env.upright_action_scale) {
-            (None, None) => true,
-            (Some(a), Some(b)) => {
-                own.upright_band == env.upright_band
-                    && own.upright_leg_band == env.upright_leg_band
-                    && own.upright_shin_band == env.upright_shin_band
-                    && ((a / b) - r).abs() < 1e-12
-            }
-            _ => false,
-        };
-        if !same_schedule {
+        crate::label_units::check_convertible(own, env)
+            .map_err(|m| TrainError::run(&self.run, m))?;
+        let ratio = own.posture_scale().ratio_everywhere(&env.posture_scale());
+        let Some(r) = ratio else {
             return Err(TrainError::run(
                 &self.run,
                 format!(
                     "sim.action_scale {} (upright {:?}) over upright_band {:?}, upright_leg_band \
                      {:?} and upright_shin_band {:?} here, {} (upright {:?}) over {:?}, {:?} and \
-                     {:?} in the env: a posture-dependent action scale converts between \
-                     policies only when both sides share it up to one factor (the ratio of \
-                     the action scales equal to that of the upright ones); a teacher with one \
-                     cannot label for a student at a fixed scale yet",
+                     {:?} in the env: a posture-dependent action scale converts by one factor \
+                     only when both sides share it up to that factor (the ratio of the action \
+                     scales equal to that of the upright ones); otherwise the conversion moves \
+                     with the state (`label_units`, what distillation uses), or the teacher \
+                     acts in its own convention (what evaluation does)",
                     own.action_scale,
                     own.upright_action_scale,
                     own.upright_band,
@@ -194,7 +171,7 @@ impl TeacherPolicy {
                     env.upright_shin_band
                 ),
             ));
-        }
+        };
         Ok(r)
     }
 

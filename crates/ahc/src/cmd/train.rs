@@ -10,7 +10,7 @@ use super::env::Task;
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum PresetArg {
-    /// What 2 cores can run: small networks, 512 envs x 24 steps, the randomization ranges through a curriculum, AMP off; walk 2000 iterations (fixed learning rate, survival bonus), recover 2500 (adaptive rate, force curriculum).
+    /// What 2 cores can run: small networks, 512 envs x 24 steps, the randomization ranges through a curriculum, AMP off; walk 2000 iterations (fixed rate 1e-3, survival bonus), recover 2900 (the shipped recovery teacher's recipe: posture-scheduled action scale, standing/clip/replay starts, rate 3e-4 then 1e-4, mirrored samples).
     Cpu,
     /// The paper: 4096 envs, its networks, 10k iterations (GPU-sized).
     Paper,
