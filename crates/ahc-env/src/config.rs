@@ -432,6 +432,14 @@ pub struct RecoverConfig {
     /// 1: standing; default the whole clip).
     #[serde(default = "whole_clip")]
     pub clip_start_phase: [f64; 2],
+    /// How much of the clip's own motion a clip start begins with, in [0, 2]: its joint, base
+    /// linear and base angular velocities at the drawn phase (the slopes of the clip's frames,
+    /// [`ahc_motion::MotionClip::joint_vel_at`]) times this. 0 (the default): at rest, as
+    /// before. Reference state initialization with velocities (DeepMimic's RSI): a static pose
+    /// along a way up that needs momentum (sitting to squatting over the feet) cannot be left
+    /// the way the clip leaves it.
+    #[serde(default)]
+    pub clip_start_velocity: f64,
     /// The clip starts' reverse curriculum over `clip_start_phase` (off by default).
     #[serde(default)]
     pub clip_curriculum: ClipCurriculum,
@@ -501,6 +509,7 @@ impl Default for RecoverConfig {
             standing_start_crouch: 0.0,
             clip_start_share: 0.0,
             clip_start_phase: whole_clip(),
+            clip_start_velocity: 0.0,
             clip_curriculum: ClipCurriculum::default(),
             replay_start_share: 0.0,
             replay_start_head_band: replay_head_band(),
@@ -771,6 +780,13 @@ impl EnvConfig {
                 "recover.replay_start_head_band",
                 format!("{:?}", r.replay_start_head_band),
                 "must be [lo, hi] m with 0 <= lo < hi",
+            ));
+        }
+        if !(0.0..=2.0).contains(&r.clip_start_velocity) {
+            return Err(EnvError::config(
+                "recover.clip_start_velocity",
+                r.clip_start_velocity,
+                "must be in [0, 2] (a share of the clip's own velocities)",
             ));
         }
         let [lo, hi] = r.clip_start_phase;

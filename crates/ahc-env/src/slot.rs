@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use ahc_sim::math::{band_ramp, quat_from_axis_angle, quat_mul};
+use ahc_sim::math::{band_ramp, quat_from_axis_angle, quat_mul, quat_rotate};
 use ahc_sim::rng::{Rng as SimRng, stream};
 use ahc_sim::{G1Model, NUM_JOINTS, ResetState, RobotSim, physics};
 use ahc_terrain::Terrain;
@@ -467,7 +467,8 @@ impl Slot {
     /// Recover: a clip start at `origin`'s ground, heading `yaw_q`: the pose of a stand-up clip
     /// (prone as `recover.clip_prone_share` draws, `prone_share` where unset) at a phase drawn
     /// in `recover.clip_start_phase` as the clip curriculum's `clip_level` narrows it
-    /// ([`RecoverConfig::clip_phase_range`]), at rest, its lowest point just above the ground
+    /// ([`RecoverConfig::clip_phase_range`]), at rest or with `recover.clip_start_velocity`
+    /// times the clip's velocities there, its lowest point just above the ground
     /// (one forward pass; on a height field the contact depth is along the surface normal, so
     /// slopes leave it a little off).
     fn clip_state(&mut self, sh: &Shared, yaw_q: [f64; 4], clip_level: f64) -> ResetState {
@@ -481,6 +482,17 @@ impl Slot {
         let clip = &clips[usize::from(prone)];
         let [lo, hi] = r.clip_phase_range(clip_level);
         let t = (lo + self.rng.random::<f64>() * (hi - lo)) * clip.duration();
+        // The clip's velocities at t times `clip_start_velocity` (no draw: 0 keeps the old
+        // starts): linear in the world frame, turned by the start's heading; angular in the
+        // base frame, which the heading does not change.
+        let k = r.clip_start_velocity;
+        let (mut base_vel, mut qd) = ([0.0; 6], [0.0; NUM_JOINTS]);
+        if k > 0.0 {
+            let lin = quat_rotate(&yaw_q, &clip.root_lin_vel_at(t));
+            let ang = clip.root_ang_vel_at(t);
+            base_vel = std::array::from_fn(|i| k * if i < 3 { lin[i] } else { ang[i - 3] });
+            qd = clip.joint_vel_at(t).map(|v| k * v);
+        }
         let mut s = ResetState {
             base_pos: [
                 self.origin[0],
@@ -488,9 +500,9 @@ impl Slot {
                 self.origin[2] + clip.root_pos_at(t)[2],
             ],
             base_quat: quat_mul(&yaw_q, &ahc_motion::quat::to_wxyz(&clip.root_quat_at(t))),
-            base_vel: [0.0; 6],
+            base_vel,
             q: clip.joints_at(t),
-            qd: [0.0; NUM_JOINTS],
+            qd,
         };
         // Sink the pose into the ground, then lift it by the deepest penetration: its lowest
         // point ends `CLIP_START_CLEARANCE` above the ground, whether the clip's root height

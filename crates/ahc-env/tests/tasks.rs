@@ -891,6 +891,74 @@ fn clip_starts_take_the_stand_up_poses_at_rest_and_are_kept_out_of_the_recovery_
 }
 
 #[test]
+fn clip_starts_begin_with_a_share_of_the_clips_velocities() {
+    // `recover.clip_start_velocity`: a clip start at one phase carries k times the clip's
+    // joint and base angular velocities there (the base frame's, which the random heading
+    // does not change) and its linear velocity turned by the heading (same speed, same
+    // vertical part); 0 is at rest (the test above); out of [0, 2] is refused by name.
+    let clips = [ahc_motion::Posture::Supine, ahc_motion::Posture::Prone]
+        .map(|p| ahc_motion::stand_up(p, 50.0));
+    let phase = 0.5;
+    for k in [1.0, 0.5] {
+        let mut cfg = EnvConfig::recover();
+        cfg.randomization = ahc_env::randomization::RandomizationConfig::off();
+        cfg.recover.clip_start_share = 1.0;
+        cfg.recover.clip_start_phase = [phase, phase];
+        cfg.recover.clip_start_velocity = k;
+        let n = 8;
+        let env = VecEnv::new(cfg, n, 1, 4).unwrap();
+        let mut seen = [0usize; 2];
+        for s in env.slots() {
+            let r = s.sim.reset_state();
+            let c = (0..2)
+                .min_by(|&a, &b| {
+                    let e = |c: usize| {
+                        let q = clips[c].joints_at(phase * clips[c].duration());
+                        (0..20).map(|j| (q[j] - r.q[j]).abs()).fold(0.0, f64::max)
+                    };
+                    e(a).total_cmp(&e(b))
+                })
+                .unwrap();
+            seen[c] += 1;
+            let t = phase * clips[c].duration();
+            let qd = clips[c].joint_vel_at(t);
+            assert!(
+                qd.iter().any(|v| v.abs() > 0.05),
+                "the clip moves at {phase}"
+            );
+            for j in 0..20 {
+                assert!(
+                    (r.qd[j] - k * qd[j]).abs() < 1e-9,
+                    "joint {j}: {} vs {}",
+                    r.qd[j],
+                    k * qd[j]
+                );
+            }
+            let w = clips[c].root_ang_vel_at(t);
+            for i in 0..3 {
+                assert!((r.base_vel[3 + i] - k * w[i]).abs() < 1e-9, "angular {i}");
+            }
+            let v = clips[c].root_lin_vel_at(t);
+            let speed = |a: &[f64]| (a[0] * a[0] + a[1] * a[1]).sqrt();
+            assert!(
+                (speed(&r.base_vel[..3]) - k * speed(&v)).abs() < 1e-9,
+                "horizontal speed"
+            );
+            assert!((r.base_vel[2] - k * v[2]).abs() < 1e-9, "vertical");
+            // What the simulator starts from.
+            let st = s.sim.state();
+            assert!((st.qd[0] - r.qd[0]).abs() < 1e-9);
+        }
+        assert!(seen[0] > 0 && seen[1] > 0, "both clips: {seen:?}");
+    }
+    let mut bad = EnvConfig::recover();
+    bad.recover.clip_start_share = 1.0;
+    bad.recover.clip_start_velocity = 2.5;
+    let err = VecEnv::new(bad, 2, 1, 4).err().unwrap().to_string();
+    assert!(err.contains("recover.clip_start_velocity"), "{err}");
+}
+
+#[test]
 fn the_harness_acts_with_the_lift_on_the_pelvis() {
     // `recover.force_curriculum.harness`: beside the lift, a righting torque and a force
     // toward the feet on the pelvis, at the whole gains while the env has its whole force.

@@ -111,6 +111,56 @@ impl MotionClip {
         quat::slerp(&self.root_quat_xyzw[i], &self.root_quat_xyzw[i + 1], u)
     }
 
+    /// The frame interval `[i, i + 1]` whose slope is the velocity at `t` [s]: the one
+    /// holding `t` (clamped to the clip), the last one at the clip's end; None for a clip of
+    /// fewer than two frames.
+    fn slope_interval(&self, t: f64) -> Option<usize> {
+        let last = self.len().checked_sub(1).filter(|l| *l > 0)?;
+        Some(self.locate(t).0.min(last - 1))
+    }
+
+    /// Joint velocities [rad/s] at time `t` [s]: the derivative of
+    /// [`MotionClip::joints_at`], the slope of the frame interval holding `t` (the last
+    /// interval at the clip's end; zero for a clip of one frame).
+    pub fn joint_vel_at(&self, t: f64) -> [f64; NUM_JOINTS] {
+        let Some(i) = self.slope_interval(t) else {
+            return [0.0; NUM_JOINTS];
+        };
+        let (a, b) = (&self.joints[i], &self.joints[i + 1]);
+        std::array::from_fn(|j| (b[j] - a[j]) * self.fps)
+    }
+
+    /// Root linear velocity [m/s] in the clip's world frame at time `t` [s]: the derivative
+    /// of [`MotionClip::root_pos_at`], as [`MotionClip::joint_vel_at`].
+    pub fn root_lin_vel_at(&self, t: f64) -> [f64; 3] {
+        let Some(i) = self.slope_interval(t) else {
+            return [0.0; 3];
+        };
+        let (a, b) = (&self.root_pos[i], &self.root_pos[i + 1]);
+        std::array::from_fn(|k| (b[k] - a[k]) * self.fps)
+    }
+
+    /// Root angular velocity [rad/s] in the root's own frame at time `t` [s] (MuJoCo's
+    /// free-joint convention): the rotation from frame `i` to `i + 1` of the interval holding
+    /// `t`, `conj(q_i) * q_(i+1)`, as its axis times its angle times `fps`.
+    pub fn root_ang_vel_at(&self, t: f64) -> [f64; 3] {
+        let Some(i) = self.slope_interval(t) else {
+            return [0.0; 3];
+        };
+        let a = &self.root_quat_xyzw[i];
+        let conj = [-a[0], -a[1], -a[2], a[3]];
+        let mut d = quat::mul(&conj, &self.root_quat_xyzw[i + 1]);
+        if d[3] < 0.0 {
+            d = d.map(|c| -c);
+        }
+        let s = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if s < 1e-12 {
+            return [0.0; 3];
+        }
+        let rate = 2.0 * s.atan2(d[3]) * self.fps / s;
+        [d[0] * rate, d[1] * rate, d[2] * rate]
+    }
+
     /// The clip at `target_fps` [Hz]: frames at `k / target_fps` for every `k` with
     /// `k / target_fps <= duration` (up to 1e-6 of a frame), joints and root position linearly
     /// interpolated, orientation slerped. The duration is kept when `duration * target_fps` is
@@ -308,6 +358,44 @@ mod tests {
                 .map(|f| std::array::from_fn(|j| 0.01 * f as f64 + 0.001 * j as f64))
                 .collect(),
         }
+    }
+
+    /// The velocities are the slopes of the interpolation: a joint ramp of 0.01 rad per frame
+    /// at 50 fps is 0.5 rad/s, a root moving 1 m per frame 50 m/s, a root turning about its own
+    /// pitched-over x axis at 0.02 rad per frame 1 rad/s about x in the root's frame (whatever
+    /// the root's heading), and a one-frame clip is at rest.
+    #[test]
+    fn velocities_are_the_slopes_of_the_interpolation() {
+        let mut clip = ramp_clip(10, 50.0);
+        let heading = quat::from_axis_angle([0.0, 0.0, 1.0], 0.7);
+        clip.root_quat_xyzw = (0..10)
+            .map(|f| {
+                quat::mul(
+                    &heading,
+                    &quat::from_axis_angle([1.0, 0.0, 0.0], 0.02 * f as f64),
+                )
+            })
+            .collect();
+        for t in [0.0, 0.031, 0.1, clip.duration(), 5.0] {
+            let qd = clip.joint_vel_at(t);
+            assert!(qd.iter().all(|v| (v - 0.5).abs() < 1e-9), "{qd:?} at {t}");
+            let v = clip.root_lin_vel_at(t);
+            assert!(
+                (v[0] - 50.0).abs() < 1e-9 && v[1] == 0.0 && v[2] == 0.0,
+                "{v:?}"
+            );
+            let w = clip.root_ang_vel_at(t);
+            assert!((w[0] - 1.0).abs() < 1e-9, "{w:?} at {t}");
+            assert!(w[1].abs() < 1e-9 && w[2].abs() < 1e-9, "{w:?} at {t}");
+        }
+        // Against a central difference of the positions inside an interval.
+        let (t, h) = (0.05, 1e-6);
+        let (a, b) = (clip.joints_at(t - h), clip.joints_at(t + h));
+        assert!(((b[3] - a[3]) / (2.0 * h) - clip.joint_vel_at(t)[3]).abs() < 1e-6);
+        let one = ramp_clip(1, 50.0);
+        assert_eq!(one.joint_vel_at(0.0), [0.0; NUM_JOINTS]);
+        assert_eq!(one.root_lin_vel_at(0.0), [0.0; 3]);
+        assert_eq!(one.root_ang_vel_at(0.0), [0.0; 3]);
     }
 
     #[test]
