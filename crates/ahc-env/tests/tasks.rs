@@ -945,9 +945,11 @@ fn clip_starts_begin_with_a_share_of_the_clips_velocities() {
                 "horizontal speed"
             );
             assert!((r.base_vel[2] - k * v[2]).abs() < 1e-9, "vertical");
-            // What the simulator starts from.
+            // What the simulator starts from: every joint velocity.
             let st = s.sim.state();
-            assert!((st.qd[0] - r.qd[0]).abs() < 1e-9);
+            for j in 0..20 {
+                assert!((st.qd[j] - r.qd[j]).abs() < 1e-9, "simulated joint {j}");
+            }
         }
         assert!(seen[0] > 0 && seen[1] > 0, "both clips: {seen:?}");
     }
