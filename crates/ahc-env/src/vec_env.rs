@@ -107,6 +107,14 @@ pub struct EpisodeStats {
     pub replay_pool: usize,
 }
 
+impl EpisodeStats {
+    /// `v`, a mean over the episodes that ended, or NaN when none ended (recovery episodes
+    /// end together every 500 steps): metrics charts leave a gap instead of dropping to 0.
+    pub fn if_ended(&self, v: f64) -> f64 {
+        if self.count > 0 { v } else { f64::NAN }
+    }
+}
+
 /// The curricula's state, saved with a checkpoint so that a resumed run goes on where it
 /// stopped instead of starting over with the full force or the narrow ranges.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

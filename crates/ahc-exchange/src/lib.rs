@@ -27,6 +27,9 @@
 //! | `gather_f64` | as `gather` | as `gather` |
 //! | `barrier` | one wake-up | 1 small allgather + `MPI_Barrier` |
 //!
+//! [`gather_named`] and [`share_from_root`] carry named values (the workers' metrics rows)
+//! and single scalars over any transport.
+//!
 //! [`bench_roundtrip`] times gather + broadcast (`ahc-exchange-check --bench FLOATS REPS`,
 //! under `mpirun` or with `--threads N`). Measured on the 2-core development VM under load,
 //! P = 1.4 M, 2 workers: threads 7-18 ms, MPI 48-57 ms (a plain C `MPI_Gather` +
@@ -50,6 +53,7 @@ mod launch;
 mod local;
 #[cfg(feature = "mpi")]
 mod mpi_exchange;
+mod named;
 mod rendezvous;
 pub mod selfcheck;
 mod thread_group;
@@ -61,4 +65,5 @@ pub use launch::{LAUNCHER_VARIABLES, launched_under_mpi, launched_with};
 pub use local::Local;
 #[cfg(feature = "mpi")]
 pub use mpi_exchange::MpiExchange;
+pub use named::{gather_named, share_from_root};
 pub use thread_group::{ThreadExchange, ThreadGroup};

@@ -211,13 +211,22 @@ pub struct UpdateStats {
 
 /// The network side of PPO.
 pub trait ActorCritic {
+    /// What [`ActorCritic::update`] can fail with (an exchange between workers, say); the
+    /// env's and PPO's own text errors convert into it.
+    type Error: From<String>;
     /// Samples actions (and evaluates the critics) for `[N, D_actor]` / `[N, D_critic]`.
     fn act(&mut self, actor_obs: &[f32], critic_obs: &[f32], rng: &mut dyn rand::RngCore)
     -> ActOut;
     /// Critic values `[N, G]`.
     fn values(&mut self, critic_obs: &[f32]) -> Vec<f32>;
-    /// One gradient step of the PPO loss on `mb` at learning rate `lr`.
-    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats;
+    /// One gradient step of the PPO loss on `mb` at learning rate `lr`. An error ends the
+    /// iteration ([`Ppo::iteration`] returns it).
+    fn update(
+        &mut self,
+        mb: &Minibatch,
+        cfg: &PpoConfig,
+        lr: f64,
+    ) -> Result<UpdateStats, Self::Error>;
 }
 
 /// Means over an iteration's updates.
@@ -312,14 +321,14 @@ impl Ppo {
     }
 
     /// One iteration: rollout, advantages, update.
-    pub fn iteration(
+    pub fn iteration<E: From<String>>(
         &mut self,
         env: &mut dyn VecEnvironment,
-        ac: &mut dyn ActorCritic,
+        ac: &mut dyn ActorCritic<Error = E>,
         rng: &mut dyn rand::RngCore,
-    ) -> Result<IterationStats, String> {
+    ) -> Result<IterationStats, E> {
         let mirror = match &self.mirror {
-            Some(Err(e)) => return Err(e.clone()),
+            Some(Err(e)) => return Err(e.clone().into()),
             Some(Ok(m)) => Some(m),
             None => None,
         };
@@ -395,7 +404,8 @@ impl Ppo {
             return Err(format!(
                 "ppo.group_weights has {} entries for {g} reward groups",
                 weights.len()
-            ));
+            )
+            .into());
         }
         let adv = if g == 1 {
             let mut a = group_adv.pop().expect("one group");
@@ -426,7 +436,7 @@ impl Ppo {
                 if let Some(m) = mirror {
                     mb = m.augment(&mb);
                 }
-                let u = ac.update(&mb, &self.cfg, self.learning_rate);
+                let u = ac.update(&mb, &self.cfg, self.learning_rate)?;
                 lr_sum += self.learning_rate;
                 lr_min = lr_min.min(self.learning_rate);
                 lr_max = lr_max.max(self.learning_rate);

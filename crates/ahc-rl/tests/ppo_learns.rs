@@ -97,6 +97,7 @@ impl LinearAc {
 }
 
 impl ActorCritic for LinearAc {
+    type Error = String;
     fn act(&mut self, obs: &[f32], _critic: &[f32], rng: &mut dyn rand::RngCore) -> ActOut {
         let n = obs.len() / D;
         let mut out = ActOut {
@@ -126,7 +127,7 @@ impl ActorCritic for LinearAc {
     fn values(&mut self, critic: &[f32]) -> Vec<f32> {
         critic.chunks(D).map(|x| self.value(x) as f32).collect()
     }
-    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
+    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> Result<UpdateStats, String> {
         let m = mb.advantages.len();
         let mut g = vec![0.0; NP];
         let (mut surr, mut vloss, mut kl) = (0.0, 0.0, 0.0);
@@ -172,13 +173,13 @@ impl ActorCritic for LinearAc {
             g[LS + k] -= f64::from(cfg.entropy_coef);
         }
         self.adam(&g, lr);
-        UpdateStats {
+        Ok(UpdateStats {
             surrogate_loss: surr / m as f64,
             value_loss: vec![vloss],
             entropy: 0.0,
             kl,
             undone: false,
-        }
+        })
     }
 }
 
@@ -244,7 +245,7 @@ fn positive_advantage_raises_the_probability_of_the_action() {
         old_values: vec![0.0],
         kl_weight: Vec::new(),
     };
-    ac.update(&mb, &PpoConfig::default(), 1e-2);
+    ac.update(&mb, &PpoConfig::default(), 1e-2).unwrap();
     assert!(ac.p[0] > 0.0 && ac.p[8] > 0.0);
 }
 
@@ -399,17 +400,18 @@ struct Undoing {
     undo_at: Vec<usize>,
 }
 impl ActorCritic for Undoing {
+    type Error = String;
     fn act(&mut self, obs: &[f32], critic: &[f32], rng: &mut dyn rand::RngCore) -> ActOut {
         self.ac.act(obs, critic, rng)
     }
     fn values(&mut self, critic: &[f32]) -> Vec<f32> {
         self.ac.values(critic)
     }
-    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
+    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> Result<UpdateStats, String> {
         self.calls += 1;
-        let mut u = self.ac.update(mb, cfg, lr);
+        let mut u = self.ac.update(mb, cfg, lr)?;
         u.undone = self.undo_at.contains(&self.calls);
-        u
+        Ok(u)
     }
 }
 

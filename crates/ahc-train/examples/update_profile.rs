@@ -48,10 +48,10 @@ fn main() {
         kl_weight: Vec::new(),
     };
     let cfg = PpoConfig::default();
-    let _ = ac.update(&mb, &cfg, 1e-4); // warm-up
+    ac.update(&mb, &cfg, 1e-4).unwrap(); // warm-up
     let t = Instant::now();
     for _ in 0..reps {
-        let _ = ac.update(&mb, &cfg, 1e-4);
+        ac.update(&mb, &cfg, 1e-4).unwrap();
     }
     let whole = t.elapsed().as_secs_f64() / reps as f64;
     println!(

@@ -24,8 +24,6 @@ use ahc_env::vec_env::EnvSnapshot;
 use ahc_rl::env::VecEnvironment;
 use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
-use ahc_run::metrics::Metrics;
-use ahc_run::progress::Progress;
 use burn::module::Module;
 use burn::optim::GradientsParams;
 use rand::Rng;
@@ -36,8 +34,10 @@ use crate::distill_loss::mse_and_kl;
 use crate::label_units::{LabelUnits, LabelUnitsState};
 use crate::ppo_loss::standard_normal;
 use crate::run_setup::{
-    RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, run_state_bytes,
+    RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, restore_optimizer,
+    run_state_bytes,
 };
+use crate::runner::{self, Algorithm, Iteration, Schedule};
 use crate::student::{Student, student_rows};
 use crate::teacher_policy::TeacherPolicy;
 use crate::tensors::{t2, vals};
@@ -148,7 +148,6 @@ pub fn distill(
     };
     // Bad input is caught above, before the run directory exists.
     let (run, start) = open_run(&cfg, cfg.seed, out, resume, command)?;
-    let teacher_w = pools[0].actor_obs_dim();
     let student_w = pools[0].history_dim() + pools[0].env.obs_dim();
     let a = ahc_sim::NUM_JOINTS;
     let mut student = Student::new(&cfg.net, student_w, a, cfg.max_grad_norm, cfg.seed);
@@ -180,15 +179,60 @@ pub fn distill(
         }
         eprintln!("resuming {} at iteration {start}", run.path.display());
     }
-    let mut metrics = Metrics::open(&run.path, start)?;
-    let progress = Progress::new("distill", start, cfg.iterations);
-    let mut summary = DistillSummary {
-        iterations_done: start,
-        run_dir: run.path.clone(),
-        ..DistillSummary::default()
+    let schedule = Schedule {
+        start,
+        iterations: cfg.iterations,
+        checkpoint_every: cfg.checkpoint_every,
+        max_seconds,
+        started: wall,
     };
-    let k = cfg.net.moe_experts;
-    for it in start..cfg.iterations {
+    let mut stage = DistillStage {
+        summary: DistillSummary {
+            iterations_done: start,
+            run_dir: run.path.clone(),
+            ..DistillSummary::default()
+        },
+        cfg: &cfg,
+        start,
+        teachers,
+        pools,
+        units,
+        student,
+        ckpts,
+    };
+    stage.summary.iterations_done =
+        runner::run(&mut stage, &schedule, Some((&run.path, "distill")))?;
+    Ok(stage.summary)
+}
+
+/// A distillation run as the [`runner`] drives it.
+struct DistillStage<'a> {
+    cfg: &'a DistillConfig,
+    /// The iteration the run (re)started at.
+    start: u64,
+    teachers: [TeacherPolicy; 2],
+    /// `[walk, recover]` pools of `cfg.envs_per_behavior` envs each.
+    pools: [TeacherEnv; 2],
+    /// Each teacher's actions in each pool's action units: `[pool][teacher]`.
+    units: [[LabelUnits; 2]; 2],
+    student: Student,
+    ckpts: Checkpoints,
+    summary: DistillSummary,
+}
+
+impl Algorithm for DistillStage<'_> {
+    fn iteration(&mut self, it: u64) -> Result<Iteration> {
+        let (cfg, teachers, pools, units, student) = (
+            self.cfg,
+            &self.teachers,
+            &mut self.pools,
+            &mut self.units,
+            &mut self.student,
+        );
+        let n = cfg.envs_per_behavior;
+        let teacher_w = pools[0].actor_obs_dim();
+        let a = ahc_sim::NUM_JOINTS;
+        let k = cfg.net.moe_experts;
         let t0 = std::time::Instant::now();
         let mut rng = ahc_sim::rng::stream(cfg.seed, it as usize, "distill");
         let mut s = Samples::default();
@@ -259,9 +303,9 @@ pub fn distill(
         }
         let collect_s = t0.elapsed().as_secs_f64();
         let tu = std::time::Instant::now();
-        train(&mut student, &s, &cfg, &mut rng);
+        train(student, &s, cfg, &mut rng);
         let update_s = tu.elapsed().as_secs_f64();
-        let st = evaluate(&mut student, &s, &cfg, k);
+        let st = evaluate(student, &s, cfg, k);
 
         let mut row = BTreeMap::new();
         for (b, name) in BEHAVIORS.iter().enumerate() {
@@ -283,30 +327,29 @@ pub fn distill(
                 in_pool.iter().filter(|l| ***l == 0).count() as f64 / in_pool.len().max(1) as f64;
             row.insert(format!("select/{name}_pool/walk_teacher_share"), walk_share);
             let ep = pools[b].env.drain_episodes();
-            let nan_if_none = |v: f64| if ep.count > 0 { v } else { f64::NAN };
             row.insert(format!("{name}_pool/episode/count"), ep.count as f64);
             row.insert(
                 format!("{name}_pool/episode/length"),
-                nan_if_none(ep.mean_length),
+                ep.if_ended(ep.mean_length),
             );
             row.insert(
                 format!("{name}_pool/episode/stood_share"),
-                nan_if_none(ep.stood_share),
+                ep.if_ended(ep.stood_share),
             );
             row.insert(
                 format!("{name}_pool/episode/final_head_height"),
-                nan_if_none(ep.mean_final_head_height),
+                ep.if_ended(ep.mean_final_head_height),
             );
             // The recovery evaluation's rule (up at the time-out, no fall after standing on
             // the way), which `stood_share` does not see: a student that rises, falls back to
             // a kneel and half-rises again counts as stood.
             row.insert(
                 format!("{name}_pool/episode/recovered_share"),
-                nan_if_none(ep.recovered_share),
+                ep.if_ended(ep.recovered_share),
             );
             row.insert(
                 format!("{name}_pool/episode/falls_after_standing"),
-                nan_if_none(ep.mean_falls_after_standing),
+                ep.if_ended(ep.mean_falls_after_standing),
             );
             row.insert(
                 format!("{name}_pool/episode_term/track_lin_vel"),
@@ -326,36 +369,29 @@ pub fn distill(
         row.insert("perf/simulation_seconds".into(), sim_s);
         row.insert("perf/inference_seconds".into(), collect_s - sim_s);
         row.insert("perf/update_seconds".into(), update_s);
-        metrics.log(it, &row)?;
         let mean_loss = 0.5 * (st.loss[0] + st.loss[1]);
-        if it == start {
-            summary.first_loss = mean_loss;
+        if it == self.start {
+            self.summary.first_loss = mean_loss;
         }
-        summary.last_loss = mean_loss;
-        summary.iterations_done = it + 1;
-        progress.update(
-            it + 1,
-            &format!(
-                "loss walk {:.4} recover {:.4} | {:.0} steps/s | sim {sim_s:.1} s, inference {:.1} s, update {update_s:.1} s",
-                st.loss[0],
-                st.loss[1],
-                steps / total,
-                collect_s - sim_s
-            ),
+        self.summary.last_loss = mean_loss;
+        let status = format!(
+            "loss walk {:.4} recover {:.4} | {:.0} steps/s | sim {sim_s:.1} s, inference {:.1} s, update {update_s:.1} s",
+            st.loss[0],
+            st.loss[1],
+            steps / total,
+            collect_s - sim_s
         );
-        let out_of_time = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
-        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
-            let state = DistillRunState {
-                envs: [pools[0].env.snapshot()?, pools[1].env.snapshot()?],
-                label_units: std::array::from_fn(|p| std::array::from_fn(|b| units[p][b].state())),
-            };
-            save_student(&student, &run_state_bytes(&state)?, &ckpts, it + 1)?;
-        }
-        if out_of_time {
-            break;
-        }
+        Ok(Iteration { row, status })
     }
-    Ok(summary)
+
+    fn save(&mut self, done: u64) -> Result<()> {
+        let (pools, units) = (&self.pools, &self.units);
+        let state = DistillRunState {
+            envs: [pools[0].env.snapshot()?, pools[1].env.snapshot()?],
+            label_units: std::array::from_fn(|p| std::array::from_fn(|b| units[p][b].state())),
+        };
+        save_student(&self.student, &run_state_bytes(&state)?, &self.ckpts, done)
+    }
 }
 
 /// `epochs` passes of `minibatches` Adam steps over the samples.
@@ -482,10 +518,7 @@ pub fn load_student(student: &mut Student, dir: &Path) -> Result<()> {
     let bytes = std::fs::read(&path).map_err(TrainError::at(&path))?;
     let model = student.model.take().expect("model present");
     student.model = Some(ahc_nn::checkpoint::from_bytes(model, bytes, &path)?);
-    let opt_path = dir.join("optimizer.bpk");
-    if opt_path.exists() {
-        ahc_nn::optim_state::load(&mut student.optim, &opt_path)?;
-    }
+    restore_optimizer(&mut student.optim, dir, "optimizer.bpk")?;
     student.norm = read_norm(dir, "student_norm.json", student.input_dim)?;
     student.invalidate();
     Ok(())

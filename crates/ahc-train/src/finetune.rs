@@ -19,25 +19,51 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use ahc_env::VecEnv;
-use ahc_exchange::{Exchange, ThreadGroup};
+use ahc_exchange::{Exchange, ThreadGroup, gather_named, share_from_root};
 use ahc_nn::{Critics, MoeActor};
 use ahc_rl::env::VecEnvironment;
 use ahc_rl::ppo::{Ppo, PpoConfig};
 use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
-use ahc_run::metrics::Metrics;
-use ahc_run::progress::Progress;
 
 use crate::amp::{Amp, AmpEnv};
 use crate::finetune_config::FinetuneConfig;
 use crate::run_setup::{
-    RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, run_state_bytes,
+    RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, restore_optimizer,
+    run_state_bytes,
 };
+use crate::runner::{self, Algorithm, Iteration, Schedule};
 use crate::shared_ac::{CriticMode, ExchangeStats, SharedAc, SharedAcParts};
 use crate::task_env::TaskEnv;
 
-/// Task names by index.
-pub const TASKS: [&str; 2] = ["walk", "recover"];
+/// A task worker's behavior: rank r runs `Task::of_rank(r)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Task {
+    Walk,
+    Recover,
+}
+
+impl Task {
+    /// In index order (the index is the one `SharedAc::rank_tasks` groups gradients by).
+    pub const ALL: [Task; 2] = [Task::Walk, Task::Recover];
+
+    /// Even ranks walk, odd ranks recover (more ranks add envs to the tasks).
+    pub fn of_rank(rank: usize) -> Self {
+        Self::ALL[rank % 2]
+    }
+
+    /// The metrics prefix and the name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Task::Walk => "walk",
+            Task::Recover => "recover",
+        }
+    }
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
 
 #[derive(Clone, Debug, Default)]
 pub struct FinetuneSummary {
@@ -89,51 +115,11 @@ pub fn finetune(
     })
 }
 
-/// Gathers a name -> value map from every rank at rank 0 (names travel as JSON bytes).
-fn gather_map(
-    ex: &mut dyn Exchange,
-    map: &BTreeMap<String, f64>,
-) -> Result<Option<Vec<BTreeMap<String, f64>>>> {
-    // JSON has no NaN: non-finite values travel as null.
-    let finite: BTreeMap<&String, Option<f64>> = map
-        .iter()
-        .map(|(k, v)| (k, v.is_finite().then_some(*v)))
-        .collect();
-    let bytes = serde_json::to_vec(&finite).expect("a map of numbers serializes");
-    let mut lens = vec![0.0f64; ex.size()];
-    lens[ex.rank()] = bytes.len() as f64;
-    ex.all_reduce_sum(&mut lens)?;
-    let max = lens.iter().fold(0.0f64, |a, b| a.max(*b)) as usize;
-    let mut padded: Vec<f64> = bytes.iter().map(|b| f64::from(*b)).collect();
-    padded.resize(max, f64::from(b' '));
-    let all = ex.gather_f64(&padded)?;
-    all.map(|rows| {
-        rows.iter()
-            .map(|r| {
-                let b: Vec<u8> = r.iter().map(|v| *v as u8).collect();
-                let m: BTreeMap<String, Option<f64>> = serde_json::from_slice(&b)
-                    .map_err(|e| TrainError::Shape(format!("gathered metrics: {e}")))?;
-                Ok(m.into_iter()
-                    .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
-                    .collect())
-            })
-            .collect()
-    })
-    .transpose()
-}
-
-/// One value from rank 0 to every rank.
-fn share(ex: &mut dyn Exchange, v: f64) -> Result<f64> {
-    let mut b = [if ex.rank() == 0 { v } else { 0.0 }];
-    ex.all_reduce_sum(&mut b)?;
-    Ok(b[0])
-}
-
 fn read(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(TrainError::at(&path))
+    std::fs::read(path).map_err(TrainError::at(path))
 }
 
-use ahc_nn::optim_state::{load as load_optim, to_bytes as optim_bytes};
+use ahc_nn::optim_state::to_bytes as optim_bytes;
 
 fn worker(
     cfg: &FinetuneConfig,
@@ -145,8 +131,8 @@ fn worker(
 ) -> Result<Option<FinetuneSummary>> {
     let wall = std::time::Instant::now();
     let (rank, size) = (ex.rank(), ex.size());
-    let rank_tasks: Vec<usize> = (0..size).map(|r| r % 2).collect();
-    let task = rank_tasks[rank];
+    let rank_tasks: Vec<usize> = (0..size).map(|r| Task::of_rank(r).index()).collect();
+    let task = Task::of_rank(rank);
     // Rank 0 creates or reopens the run; the others wait for it.
     let opened = if rank == 0 {
         Some(open_run(cfg, cfg.seed, out, resume, command))
@@ -154,9 +140,9 @@ fn worker(
         None
     };
     let start = match &opened {
-        Some(Ok((_, s))) => share(ex.as_mut(), *s as f64)?,
-        Some(Err(_)) => share(ex.as_mut(), -1.0)?,
-        None => share(ex.as_mut(), 0.0)?,
+        Some(Ok((_, s))) => share_from_root(ex.as_mut(), *s as f64)?,
+        Some(Err(_)) => share_from_root(ex.as_mut(), -1.0)?,
+        None => share_from_root(ex.as_mut(), 0.0)?,
     };
     if start < 0.0 {
         return match opened {
@@ -171,8 +157,8 @@ fn worker(
 
     // The task's env on the terrain grid, with AMP.
     let (env_cfg, amp_cfg) = match task {
-        0 => (cfg.walk_env.clone(), cfg.walk_amp.clone()),
-        _ => (cfg.recover_env.clone(), cfg.recover_amp.clone()),
+        Task::Walk => (cfg.walk_env.clone(), cfg.walk_amp.clone()),
+        Task::Recover => (cfg.recover_env.clone(), cfg.recover_amp.clone()),
     };
     let seed = cfg.seed + 1000 * rank as u64;
     let randomization = env_cfg.randomization.clone();
@@ -185,7 +171,7 @@ fn worker(
     let amp = Amp::new(amp_cfg, &cfg.net, clips, seed)?;
     let amp_env = AmpEnv::new(teacher_env, amp)?;
     let groups = amp_env.group_names().len();
-    let weights = if task == 1 && !cfg.recover_group_weights.is_empty() {
+    let weights = if task == Task::Recover && !cfg.recover_group_weights.is_empty() {
         cfg.recover_group_weights.clone()
     } else {
         env_weights
@@ -259,7 +245,7 @@ fn worker(
     let mut learning_rate = None;
     if start > 0 {
         if rank == 0 {
-            load_optim(&mut ac.actor_optim, &actor_dir.join("optimizer.bpk"))?;
+            restore_optimizer(&mut ac.actor_optim, &actor_dir, "optimizer.bpk")?;
         }
         let wd = checkpoint_at(&worker_dir, start)?;
         load_worker(&mut ac, &mut env.amp_env.amp, &wd)?;
@@ -280,36 +266,72 @@ fn worker(
     if let Some(lr) = learning_rate {
         ppo.learning_rate = lr;
     }
-    let mut metrics = if rank == 0 {
-        Some(Metrics::open(out, start)?)
-    } else {
-        None
+    let schedule = Schedule {
+        start,
+        iterations: cfg.iterations,
+        checkpoint_every: cfg.checkpoint_every,
+        max_seconds,
+        started: wall,
     };
-    let progress = (rank == 0).then(|| Progress::new("finetune", start, cfg.iterations));
-    let mut summary = FinetuneSummary {
-        iterations_done: start,
-        run_dir: out.to_path_buf(),
-        ..Default::default()
+    let mut stage = FinetuneStage {
+        summary: FinetuneSummary {
+            iterations_done: start,
+            run_dir: out.to_path_buf(),
+            ..Default::default()
+        },
+        cfg,
+        task,
+        rank,
+        seed,
+        names: env.group_names(),
+        env,
+        ac,
+        ppo,
+        worker_ckpts,
+        actor_ckpts,
     };
-    let names = env.group_names();
-    for it in start..cfg.iterations {
+    let log = (rank == 0).then_some((out, "finetune"));
+    stage.summary.iterations_done = runner::run(&mut stage, &schedule, log)?;
+    Ok((rank == 0).then_some(stage.summary))
+}
+
+/// One task worker as the [`runner`] drives it.
+struct FinetuneStage<'a> {
+    cfg: &'a FinetuneConfig,
+    task: Task,
+    rank: usize,
+    /// This worker's seed (`cfg.seed + 1000 * rank`).
+    seed: u64,
+    env: TaskEnv,
+    /// The critic groups' names.
+    names: Vec<String>,
+    ac: SharedAc,
+    ppo: Ppo,
+    worker_ckpts: Checkpoints,
+    actor_ckpts: Checkpoints,
+    summary: FinetuneSummary,
+}
+
+impl Algorithm for FinetuneStage<'_> {
+    fn iteration(&mut self, it: u64) -> Result<Iteration> {
+        let (cfg, env, ac) = (self.cfg, &mut self.env, &mut self.ac);
         let t0 = std::time::Instant::now();
-        let mut rng = ahc_sim::rng::stream(seed, it as usize, "finetune");
+        let mut rng = ahc_sim::rng::stream(self.seed, it as usize, "finetune");
         ac.stats = ExchangeStats::default();
-        let st = ppo.iteration(&mut env, &mut ac, &mut rng)?;
-        if let Some(e) = ac.error.take() {
-            return Err(TrainError::Worker {
-                rank,
-                task: TASKS[task],
+        let st = self
+            .ppo
+            .iteration(env, ac, &mut rng)
+            .map_err(|e| TrainError::Worker {
+                rank: self.rank,
+                task: self.task.name(),
                 source: Box::new(e),
-            });
-        }
+            })?;
         let amp_st = env.amp_env.amp.update(&mut rng)?;
         let ep = env.amp_env.inner.env.drain_episodes();
         let level = env.amp_env.inner.env.mean_level();
-        let t = TASKS[task];
+        let t = self.task.name();
         let mut row = BTreeMap::new();
-        for (g, name) in names.iter().enumerate() {
+        for (g, name) in self.names.iter().enumerate() {
             row.insert(format!("{t}/reward/{name}"), st.mean_reward[g]);
             row.insert(format!("{t}/value_loss/{name}"), st.value_loss[g]);
         }
@@ -318,19 +340,22 @@ fn worker(
             let v = ep.group_means.get(&name).copied().unwrap_or(f64::NAN);
             row.insert(format!("{t}/episode_return/{name}"), v);
         }
-        let nan = |v: f64| if ep.count > 0 { v } else { f64::NAN };
         row.insert(format!("{t}/episode/count"), ep.count as f64);
-        row.insert(format!("{t}/episode/length"), nan(ep.mean_length));
-        if task == 1 {
-            row.insert(format!("{t}/episode/stood_share"), nan(ep.stood_share));
-        } else {
-            row.insert(
-                format!("{t}/episode_term/track_lin_vel"),
-                ep.term_means
-                    .get("track_lin_vel")
-                    .copied()
-                    .unwrap_or(f64::NAN),
-            );
+        row.insert(format!("{t}/episode/length"), ep.if_ended(ep.mean_length));
+        match self.task {
+            Task::Recover => {
+                row.insert(
+                    format!("{t}/episode/stood_share"),
+                    ep.if_ended(ep.stood_share),
+                );
+            }
+            Task::Walk => {
+                let v = ep.term_means.get("track_lin_vel").copied();
+                row.insert(
+                    format!("{t}/episode_term/track_lin_vel"),
+                    v.unwrap_or(f64::NAN),
+                );
+            }
         }
         row.insert(
             format!("{t}/terrain/level"),
@@ -356,67 +381,73 @@ fn worker(
         );
         let s = ac.stats.clone();
         let k = s.updates.max(1) as f64;
-        let all = gather_map(ac.exchange.as_mut(), &row)?;
-        if let (Some(all), Some(metrics)) = (all, metrics.as_mut()) {
-            let mut merged = BTreeMap::new();
-            for m in all {
-                merged.extend(m);
-            }
-            merged.insert("pcgrad/cos_before".into(), s.cos_before / k);
-            merged.insert("pcgrad/cos_after".into(), s.cos_after / k);
-            merged.insert("pcgrad/projected_share".into(), s.projected as f64 / k);
-            merged.insert("perf/exchange_seconds".into(), s.exchange_seconds);
-            merged.insert("perf/exchange_wait_seconds".into(), s.exchange_wait_seconds);
-            merged.insert("perf/exchange_step_seconds".into(), s.exchange_step_seconds);
-            merged.insert(
-                "perf/exchange_move_seconds".into(),
-                s.exchange_move_seconds(),
-            );
-            merged.insert("perf/iteration_seconds".into(), t0.elapsed().as_secs_f64());
-            metrics.log(it, &merged)?;
-            summary.cos_before = s.cos_before / k;
-            summary.cos_after = s.cos_after / k;
-            if let Some(p) = &progress {
-                p.update(
-                    it + 1,
-                    &format!(
-                        "cos {:+.3} -> {:+.3} | walk r {:.4} | recover r {:.4} | exchange {:.2} s",
-                        s.cos_before / k,
-                        s.cos_after / k,
-                        merged.get("walk/reward/walk").copied().unwrap_or(f64::NAN),
-                        merged
-                            .get("recover/reward/task")
-                            .or(merged.get("recover/reward/total"))
-                            .copied()
-                            .unwrap_or(f64::NAN),
-                        s.exchange_seconds
-                    ),
-                );
-            }
+        let Some(all) = gather_named(ac.exchange.as_mut(), &row)? else {
+            return Ok(Iteration::default());
+        };
+        let mut merged = BTreeMap::new();
+        for m in all {
+            merged.extend(m);
         }
-        summary.iterations_done = it + 1;
-        let late = max_seconds.is_some_and(|m| wall.elapsed().as_secs_f64() > m);
-        let late = share(ac.exchange.as_mut(), f64::from(u8::from(late)))? > 0.0;
-        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || late {
-            let state = WorkerState {
-                env: env.amp_env.inner.env.snapshot()?,
-                amp_rings: env.amp_env.rings(),
-                learning_rate: ppo.learning_rate,
-                pending_critic_norm: ac.pending_critic_norm().to_vec(),
-                surgery_rng: ac.surgery_rng.clone(),
-            };
-            save_worker(&ac, &env.amp_env.amp, &state, &worker_ckpts, it + 1)?;
-            ac.exchange.barrier()?;
-            if rank == 0 {
-                save_actor(&ac, &actor_ckpts, it + 1)?;
-            }
-            ac.exchange.barrier()?;
+        for (name, v) in [
+            ("pcgrad/cos_before", s.cos_before / k),
+            ("pcgrad/cos_after", s.cos_after / k),
+            ("pcgrad/projected_share", s.projected as f64 / k),
+            ("perf/exchange_seconds", s.exchange_seconds),
+            ("perf/exchange_wait_seconds", s.exchange_wait_seconds),
+            ("perf/exchange_step_seconds", s.exchange_step_seconds),
+            ("perf/exchange_move_seconds", s.exchange_move_seconds()),
+            ("perf/iteration_seconds", t0.elapsed().as_secs_f64()),
+        ] {
+            merged.insert(name.to_string(), v);
         }
-        if late {
-            break;
-        }
+        self.summary.cos_before = s.cos_before / k;
+        self.summary.cos_after = s.cos_after / k;
+        // Each task's mean reward per step, summed over its critic groups.
+        let reward = |task: Task| -> f64 {
+            let prefix = format!("{}/reward/", task.name());
+            merged
+                .iter()
+                .filter(|(name, _)| name.starts_with(&prefix))
+                .map(|(_, v)| v)
+                .sum()
+        };
+        let status = format!(
+            "cos {:+.3} -> {:+.3} | walk r {:.4} | recover r {:.4} | exchange {:.2} s",
+            s.cos_before / k,
+            s.cos_after / k,
+            reward(Task::Walk),
+            reward(Task::Recover),
+            s.exchange_seconds
+        );
+        Ok(Iteration {
+            row: merged,
+            status,
+        })
     }
-    Ok((rank == 0).then_some(summary))
+
+    /// Every worker stops at the same iteration: when rank 0 is past the budget.
+    fn stop(&mut self, late: bool) -> Result<bool> {
+        let late = f64::from(u8::from(late));
+        Ok(share_from_root(self.ac.exchange.as_mut(), late)? > 0.0)
+    }
+
+    fn save(&mut self, done: u64) -> Result<()> {
+        let (env, ac) = (&self.env, &mut self.ac);
+        let state = WorkerState {
+            env: env.amp_env.inner.env.snapshot()?,
+            amp_rings: env.amp_env.rings(),
+            learning_rate: self.ppo.learning_rate,
+            pending_critic_norm: ac.pending_critic_norm().to_vec(),
+            surgery_rng: ac.surgery_rng.clone(),
+        };
+        save_worker(ac, &env.amp_env.amp, &state, &self.worker_ckpts, done)?;
+        ac.exchange.barrier()?;
+        if self.rank == 0 {
+            save_actor(ac, &self.actor_ckpts, done)?;
+        }
+        ac.exchange.barrier()?;
+        Ok(())
+    }
 }
 
 /// The complete checkpoint of `iteration` in run directory `run`; an error names the run
@@ -495,7 +526,7 @@ fn load_worker(ac: &mut SharedAc, amp: &mut Amp, dir: &Path) -> Result<()> {
     let p = dir.join("critics.safetensors");
     let critics: Critics = ac.critics.take().expect("critics present");
     ac.critics = Some(ahc_nn::checkpoint::from_bytes(critics, read(&p)?, &p)?);
-    load_optim(&mut ac.critic_optim, &dir.join("critic_optimizer.bpk"))?;
+    restore_optimizer(&mut ac.critic_optim, dir, "critic_optimizer.bpk")?;
     ac.critic_norm = read_norm(dir, "critic_norm.json", ac.critic_norm.dim)?;
     ac.sync_pending_norms();
     let p = dir.join("discriminator.safetensors");

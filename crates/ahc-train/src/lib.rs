@@ -15,6 +15,8 @@
 //! - [`export`]: the trained student as plain data (`ahc_onnx::PolicySpec`) for deployment.
 //! - [`ppo_loss`]: action sampling and the PPO minibatch loss, shared by every actor-critic.
 //! - [`run_setup`]: creating or reopening a run directory (shared by every stage).
+//! - [`runner`]: the one training loop every stage runs in (metrics, progress, checkpoints,
+//!   the wall-time budget).
 //! - [`student`]: the MoE student actor (proprioception only).
 //! - [`tensors`]: slices in and out of tensors.
 //! - [`update_floor`]: the matrix products of a teacher's update alone (`ahc bench learn`).
@@ -31,6 +33,7 @@ pub mod label_units;
 pub mod overrides;
 pub mod ppo_loss;
 pub mod run_setup;
+pub mod runner;
 pub mod shared_ac;
 pub mod student;
 pub mod task_env;

@@ -111,3 +111,15 @@ pub fn read_run_state<T: DeserializeOwned>(dir: &Path) -> Result<Option<T>> {
 pub fn norm_bytes(n: &ahc_nn::RunningNorm) -> Vec<u8> {
     serde_json::to_vec(&n.to_vec()).expect("f64 vector serializes")
 }
+
+/// Restores an optimizer state saved in a checkpoint (`dir/file`, `optim_state` bytes). One
+/// rule for every stage: a resume goes on with the Adam moments it saved, and a checkpoint
+/// without them is refused with an error naming the file (a fresh Adam would not continue
+/// the run as if it had never stopped).
+pub fn restore_optimizer(
+    optim: &mut burn::optim::ModuleOptimizer,
+    dir: &Path,
+    file: &str,
+) -> Result<()> {
+    Ok(ahc_nn::optim_state::load(optim, &dir.join(file))?)
+}

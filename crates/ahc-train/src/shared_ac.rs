@@ -109,8 +109,6 @@ pub struct SharedAc {
     critic_dim: usize,
     rollout_log_std: Vec<f32>,
     inference: Option<(MoeActor, Critics)>,
-    /// An exchange failure, reported by the driver after the iteration.
-    pub error: Option<TrainError>,
 }
 
 /// Everything [`SharedAc::new`] needs.
@@ -170,7 +168,6 @@ impl SharedAc {
             critic_dim: p.critic_dim,
             rollout_log_std,
             inference: None,
-            error: None,
         }
     }
 
@@ -303,6 +300,9 @@ fn exchanged_step<M: Module>(
 }
 
 impl ActorCritic for SharedAc {
+    /// An exchange with the other workers failed (a peer gone, a length mismatch).
+    type Error = TrainError;
+
     fn act(
         &mut self,
         actor_obs: &[f32],
@@ -343,7 +343,7 @@ impl ActorCritic for SharedAc {
         }
     }
 
-    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
+    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> Result<UpdateStats> {
         self.inference = None;
         let dev = ahc_nn::autodiff_device();
         let m = mb.advantages.len();
@@ -394,20 +394,20 @@ impl ActorCritic for SharedAc {
             self.stats.add(s);
             m
         });
-        // On a failure the workers are out of step: keep what can be kept; the driver stops
-        // the run with the first error after the iteration.
-        let critics = critics.unwrap_or_else(|e| {
-            self.error.get_or_insert(e);
-            critics_before
-        });
-        let actor = actor.unwrap_or_else(|e| {
-            self.error.get_or_insert(e);
-            actor_before
-        });
+        // On a failure the workers are out of step: the models stay as they were before
+        // this step, and the first error ends the iteration (and the run).
+        let (critics, actor) = match (critics, actor) {
+            (Ok(c), Ok(a)) => (c, a),
+            (Err(e), _) | (_, Err(e)) => {
+                self.critics = Some(critics_before);
+                self.actor = Some(actor_before);
+                return Err(e);
+            }
+        };
         self.critics = Some(critics);
         self.actor = Some(actor);
         self.stats.updates += 1;
-        stats
+        Ok(stats)
     }
 }
 

@@ -249,6 +249,9 @@ fn add_stats(acc: &mut UpdateStats, stats: &UpdateStats, w: f32) {
 }
 
 impl ActorCritic for TeacherAc {
+    /// A teacher's update has nothing that can fail (one process, no exchange).
+    type Error = String;
+
     fn act(
         &mut self,
         actor_obs: &[f32],
@@ -298,7 +301,7 @@ impl ActorCritic for TeacherAc {
         }
     }
 
-    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> UpdateStats {
+    fn update(&mut self, mb: &Minibatch, cfg: &PpoConfig, lr: f64) -> Result<UpdateStats, String> {
         // The rollout is over: the next `act` takes a fresh inference copy.
         self.inference = None;
         let m_rows = mb.advantages.len();
@@ -373,13 +376,13 @@ impl ActorCritic for TeacherAc {
                 }
                 None => self.model = Some(model),
             }
-            return stats;
+            return Ok(stats);
         }
         if cfg.max_kl > 0.0 {
             self.before_last_step = Some((model.clone(), self.optim.clone()));
         }
         let model = self.optim.step(lr, model, std::mem::take(&mut grads));
         self.model = Some(model);
-        stats
+        Ok(stats)
     }
 }

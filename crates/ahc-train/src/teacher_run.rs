@@ -1,10 +1,11 @@
 //! `ahc train`: a stage-1 teacher (walk or recover) trained with PPO, with a self-describing run
 //! directory, CSV and TensorBoard metrics, atomic checkpoints and resume.
 //!
-//! Resume semantics: weights and normalizers come back from the newest complete checkpoint and
-//! the iteration counter continues; each iteration draws its randomness from
-//! `stream(seed, iteration)`, so no generator state needs saving. The simulated envs restart
-//! their episodes. Adam's state is saved and restored with the weights.
+//! Resume semantics: weights, normalizers and Adam's state come back from the newest complete
+//! checkpoint and the iteration counter continues; the run state (`RunState`) brings back
+//! every env's episode, RNG and curricula, so the run goes on as if it had never stopped.
+//! Each iteration draws its update randomness from `stream(seed, iteration)`. The loop itself
+//! is the [`runner`]'s.
 
 use crate::error::{Result, TrainError};
 use std::collections::BTreeMap;
@@ -17,14 +18,13 @@ use ahc_rl::env::VecEnvironment;
 use ahc_rl::ppo::{Ppo, PpoConfig};
 use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
-use ahc_run::metrics::Metrics;
-use ahc_run::progress::Progress;
 use serde::{Deserialize, Serialize};
 
 use crate::amp::{Amp, AmpConfig, AmpEnv};
 use crate::run_setup::{
     RUN_STATE_FILE, norm_bytes, open_run, read_norm, read_run_state, run_state_bytes,
 };
+use crate::runner::{self, Algorithm, Iteration, Schedule};
 use crate::teacher_ac::{TeacherAc, teacher};
 
 /// Everything a teacher run needs; written to `config.toml` in the run directory.
@@ -370,22 +370,57 @@ pub fn train_until(
     if let Some(lr) = learning_rate {
         ppo.learning_rate = lr;
     }
-    let mut metrics = Metrics::open(&run.path, start)?;
-    let progress = Progress::new(
-        &format!("train {:?}", cfg.env.task).to_lowercase(),
+    let label = format!("train {:?}", cfg.env.task).to_lowercase();
+    let schedule = Schedule {
         start,
-        cfg.iterations,
-    );
-    let mut summary = RunSummary {
-        iterations_done: start,
-        run_dir: run.path.clone(),
-        ..RunSummary::default()
+        iterations: cfg.iterations,
+        checkpoint_every: cfg.checkpoint_every,
+        max_seconds,
+        started: wall_start,
     };
-    for it in start..cfg.iterations {
+    let mut stage = TeacherStage {
+        summary: RunSummary {
+            iterations_done: start,
+            run_dir: run.path.clone(),
+            ..RunSummary::default()
+        },
+        cfg: &cfg,
+        env,
+        ac,
+        ppo,
+        groups,
+        terms,
+        ckpts,
+    };
+    stage.summary.iterations_done = runner::run(&mut stage, &schedule, Some((&run.path, &label)))?;
+    Ok(stage.summary)
+}
+
+/// A teacher run as the [`runner`] drives it.
+struct TeacherStage<'a> {
+    cfg: &'a TrainConfig,
+    env: AmpEnv,
+    ac: TeacherAc,
+    ppo: Ppo,
+    groups: Vec<String>,
+    terms: Vec<(&'static str, f64, &'static str)>,
+    ckpts: Checkpoints,
+    summary: RunSummary,
+}
+
+impl Algorithm for TeacherStage<'_> {
+    fn iteration(&mut self, it: u64) -> Result<Iteration> {
+        let (cfg, env, ac, groups, terms) = (
+            self.cfg,
+            &mut self.env,
+            &mut self.ac,
+            &self.groups,
+            &self.terms,
+        );
         let mut rng = ahc_sim::rng::stream(cfg.seed, it as usize, "ppo");
         let t0 = std::time::Instant::now();
-        ppo.schedule(it);
-        let st = ppo.iteration(&mut env, &mut ac, &mut rng)?;
+        self.ppo.schedule(it);
+        let st = self.ppo.iteration(env, ac, &mut rng)?;
         let wall = t0.elapsed().as_secs_f64();
         let ep = env.inner.env.drain_episodes();
         let amp_st = env.amp.update(&mut rng)?;
@@ -400,20 +435,18 @@ pub fn train_until(
                 ep.group_means.get(name).copied().unwrap_or(f64::NAN),
             );
         }
-        for (term, _, _) in &terms {
+        for (term, _, _) in terms {
             row.insert(
                 format!("episode_term/{term}"),
                 ep.term_means.get(*term).copied().unwrap_or(f64::NAN),
             );
         }
-        // Episode means are NaN when no episode ended this iteration (recovery episodes end
-        // together every 500 steps): charts leave a gap instead of dropping to 0.
-        let nan = |v: f64| if ep.count > 0 { v } else { f64::NAN };
+        // Episode means are NaN when no episode ended this iteration (`if_ended`).
         row.insert("episode/count".into(), ep.count as f64);
-        row.insert("episode/length".into(), nan(ep.mean_length));
+        row.insert("episode/length".into(), ep.if_ended(ep.mean_length));
         row.insert(
             "episode/final_head_height".into(),
-            nan(ep.mean_final_head_height),
+            ep.if_ended(ep.mean_final_head_height),
         );
         row.insert("episode/divergences".into(), ep.divergences as f64);
         row.insert("episode/shortened".into(), ep.shortened as f64);
@@ -438,7 +471,7 @@ pub fn train_until(
             "curriculum/action_scale".into(),
             cur.action_scale.unwrap_or(f64::NAN),
         );
-        row.insert("episode/stood_share".into(), nan(ep.stood_share));
+        row.insert("episode/stood_share".into(), ep.if_ended(ep.stood_share));
         // What the recovery teacher does on its own: the envs whose force curriculum reached
         // 0 N, and the share of their episodes that stood (NaN when none ended, and for walk).
         let zero = cur.lift_forces.iter().filter(|&&f| f == 0.0).count();
@@ -461,7 +494,7 @@ pub fn train_until(
         // The evaluation's rule on the training episodes (stochastic policy, with whatever
         // force each env has): up at the time-out and no fall from standing on the way; and
         // the falls from standing per episode (a policy that bounces has several).
-        let recover_only = |v: f64| if recover { nan(v) } else { f64::NAN };
+        let recover_only = |v: f64| if recover { ep.if_ended(v) } else { f64::NAN };
         row.insert(
             "episode/recovered_share".into(),
             recover_only(ep.recovered_share),
@@ -492,7 +525,7 @@ pub fn train_until(
         row.insert("episode/replay_pool".into(), ep.replay_pool as f64);
         // How episodes ended, as shares of those that ended: time-outs (the walk target), and
         // each termination (`ahc_env::slot::Failure`), so a fall and a self-contact differ.
-        let share = |n: usize| nan(n as f64 / ep.count.max(1) as f64);
+        let share = |n: usize| ep.if_ended(n as f64 / ep.count.max(1) as f64);
         row.insert("episode/time_out_share".into(), share(ep.time_outs));
         for reason in ahc_env::slot::Failure::ALL {
             let n = ep
@@ -529,44 +562,37 @@ pub fn train_until(
             st.collect_seconds - st.simulation_seconds,
         );
         row.insert("perf/update_seconds".into(), st.update_seconds);
-        metrics.log(it, &row)?;
-        if summary.first_reward.is_empty() {
-            summary.first_reward = st.mean_reward.clone();
+        if self.summary.first_reward.is_empty() {
+            self.summary.first_reward = st.mean_reward.clone();
         }
-        summary.last_reward = st.mean_reward.clone();
-        summary.iterations_done = it + 1;
-        progress.update(
-            it + 1,
-            &format!(
-                "reward {:.4} | {:.0} steps/s | collect {:.1} s, update {:.1} s",
-                st.mean_reward.iter().sum::<f64>(),
-                steps / wall,
-                st.collect_seconds,
-                st.update_seconds
-            ),
+        self.summary.last_reward = st.mean_reward.clone();
+        let status = format!(
+            "reward {:.4} | {:.0} steps/s | collect {:.1} s, update {:.1} s",
+            st.mean_reward.iter().sum::<f64>(),
+            steps / wall,
+            st.collect_seconds,
+            st.update_seconds
         );
-        let out_of_time = max_seconds.is_some_and(|s| wall_start.elapsed().as_secs_f64() > s);
-        if (it + 1) % cfg.checkpoint_every == 0 || it + 1 == cfg.iterations || out_of_time {
-            let state = RunState {
-                learning_rate: ppo.learning_rate,
-                env: env.inner.env.snapshot()?,
-                amp_rings: env.rings(),
-                pending_norms: ac.pending_norms().map(ahc_nn::RunningNorm::to_vec),
-            };
-            save_checkpoint(
-                &ac,
-                &env.amp,
-                env.inner.env.curriculum_state(),
-                &state,
-                &ckpts,
-                it + 1,
-            )?;
-        }
-        if out_of_time {
-            break;
-        }
+        Ok(Iteration { row, status })
     }
-    Ok(summary)
+
+    fn save(&mut self, done: u64) -> Result<()> {
+        let env = &self.env;
+        let state = RunState {
+            learning_rate: self.ppo.learning_rate,
+            env: env.inner.env.snapshot()?,
+            amp_rings: env.rings(),
+            pending_norms: self.ac.pending_norms().map(ahc_nn::RunningNorm::to_vec),
+        };
+        save_checkpoint(
+            &self.ac,
+            &env.amp,
+            env.inner.env.curriculum_state(),
+            &state,
+            &self.ckpts,
+            done,
+        )
+    }
 }
 
 /// `ppo/learning_rate` of iteration `start - 1` in the run's metrics.csv, if logged.

@@ -60,7 +60,7 @@ fn shards_take_the_same_step_as_one_thread() {
     let start = params(&one);
     let (mut s1, mut s3) = (Vec::new(), Vec::new());
     for _ in 0..3 {
-        s1.push(one.update(&mb, &cfg, 1e-3));
+        s1.push(one.update(&mb, &cfg, 1e-3).unwrap());
     }
     let p1 = params(&one);
     for shards in [2, 3] {
@@ -68,7 +68,7 @@ fn shards_take_the_same_step_as_one_thread() {
         assert_eq!(params(&many), start, "same seed, same initial weights");
         s3.clear();
         for _ in 0..3 {
-            s3.push(many.update(&mb, &cfg, 1e-3));
+            s3.push(many.update(&mb, &cfg, 1e-3).unwrap());
         }
         let pn = params(&many);
         let moved: f32 = p1.iter().zip(&start).map(|(a, b)| (a - b).abs()).sum();
@@ -91,8 +91,8 @@ fn shards_take_the_same_step_as_one_thread() {
     let mut again = teacher_with(2);
     let mut twice = teacher_with(2);
     for _ in 0..3 {
-        again.update(&mb, &cfg, 1e-3);
-        twice.update(&mb, &cfg, 1e-3);
+        again.update(&mb, &cfg, 1e-3).unwrap();
+        twice.update(&mb, &cfg, 1e-3).unwrap();
     }
     assert_eq!(params(&again), params(&twice));
 }
@@ -117,10 +117,10 @@ fn a_step_that_crosses_max_kl_is_taken_back() {
         ..PpoConfig::default()
     };
     let before = params(&ac);
-    let u1 = ac.update(&mb, &cfg, 0.05); // a big step
+    let u1 = ac.update(&mb, &cfg, 0.05).unwrap(); // a big step
     assert!(!u1.undone && u1.kl < 1e-3, "first KL {}", u1.kl);
     assert_ne!(params(&ac), before);
-    let u2 = ac.update(&mb, &cfg, 0.05);
+    let u2 = ac.update(&mb, &cfg, 0.05).unwrap();
     assert!(u2.kl > 1e-3, "the big step moved the policy only {}", u2.kl);
     assert!(u2.undone);
     assert_eq!(params(&ac), before, "the crossing step was not taken back");

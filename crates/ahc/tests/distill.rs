@@ -216,6 +216,17 @@ fn distillation_converts_a_posture_scheduled_teacher() {
         .len(),
         7
     );
+    // One rule for every stage: a checkpoint without its Adam state is refused by name, not
+    // resumed with a fresh optimizer.
+    std::fs::remove_file(out.join("checkpoints/ckpt_00000007/optimizer.bpk")).unwrap();
+    let st = ahc()
+        .args(["distill", "--resume", out.to_str().unwrap()])
+        .args(["--iterations", "8"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(!st.status.success(), "resumed without optimizer.bpk");
+    assert!(err.contains("ckpt_00000007/optimizer.bpk"), "{err}");
     let _ = std::fs::remove_dir_all(&out);
 }
 
