@@ -1,6 +1,6 @@
-//! The environment interface the trainers program against. `ahc_env::VecEnv` implements it for
-//! the G1 tasks (via an adaptor that decides what the actor and the critics see); a user task
-//! implements it directly (see `examples/point_mass.rs`).
+//! The environment interface the trainers program against. The G1 tasks implement it through
+//! ahc-train's `TeacherEnv` (the adaptor over `ahc_env::VecEnv` that decides what the actor and
+//! the critics see); a user task implements it directly (see `examples/point_mass/`).
 //!
 //! # Shapes (row-major f32, `N = num_envs`)
 //! - `actor_obs`: `[N, actor_obs_dim]`, `critic_obs`: `[N, critic_obs_dim]`

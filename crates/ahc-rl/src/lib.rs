@@ -1,8 +1,8 @@
 //! ahc-rl: the learning algorithms of AHC that are plain arithmetic over rollouts and gradient
-//! vectors (no neural-network library inside, so each is tested against hand-worked numbers).
+//! vectors (no neural-network library and no simulator inside, so each is tested against
+//! hand-worked numbers; the G1 tasks implement [`env::VecEnvironment`] in ahc-train).
 //!
 //! - [`env`]: the [`env::VecEnvironment`] trait trainers program against.
-//! - [`teacher_env`]: the G1 tasks as a `VecEnvironment` for privileged teachers.
 //! - [`storage`]: the rollout buffer of one PPO iteration, `[T, N, ...]`.
 //! - [`gae`]: generalized advantage estimation per reward group, time-outs bootstrapped.
 //! - [`advantage`]: the multi-critic advantage `A = sum_i w_i (A_i - mean_i) / std_i`.
@@ -18,4 +18,3 @@ pub mod mirror;
 pub mod pcgrad;
 pub mod ppo;
 pub mod storage;
-pub mod teacher_env;

@@ -41,7 +41,7 @@
 use std::path::PathBuf;
 
 use ahc_env::VecEnv;
-use ahc_rl::teacher_env::write_actor_rows;
+use ahc_train::teacher_env::write_actor_rows;
 use ahc_train::teacher_policy::TeacherPolicy;
 use rand::{Rng, SeedableRng};
 

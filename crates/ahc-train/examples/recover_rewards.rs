@@ -18,8 +18,8 @@
 use std::path::PathBuf;
 
 use ahc_env::VecEnv;
-use ahc_rl::teacher_env::write_actor_rows;
 use ahc_sim::ResetState;
+use ahc_train::teacher_env::write_actor_rows;
 use ahc_train::teacher_policy::TeacherPolicy;
 
 /// Sums of per-step term values and the number of steps summed.

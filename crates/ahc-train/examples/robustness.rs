@@ -13,7 +13,7 @@ use std::path::PathBuf;
 
 use ahc_env::VecEnv;
 use ahc_env::randomization::RandomizationConfig;
-use ahc_rl::teacher_env::write_actor_rows;
+use ahc_train::teacher_env::write_actor_rows;
 use ahc_train::teacher_policy::TeacherPolicy;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

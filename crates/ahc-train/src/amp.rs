@@ -15,11 +15,11 @@
 use crate::error::{Result, TrainError};
 use std::collections::VecDeque;
 
+use crate::teacher_env::TeacherEnv;
 use ahc_motion::MotionClip;
 use ahc_motion::dataset::{AMP_WINDOW, MotionDataset};
 use ahc_nn::{Discriminator, NetConfig, RunningNorm, lsgan_loss, style_reward};
 use ahc_rl::env::VecEnvironment;
-use ahc_rl::teacher_env::TeacherEnv;
 use ahc_sim::NUM_JOINTS;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};

@@ -19,10 +19,10 @@ use crate::error::{Result, TrainError};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use crate::teacher_env::TeacherEnv;
 use ahc_env::VecEnv;
 use ahc_env::vec_env::EnvSnapshot;
 use ahc_rl::env::VecEnvironment;
-use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
 use burn::module::Module;
 use burn::optim::GradientsParams;

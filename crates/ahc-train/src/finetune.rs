@@ -18,12 +18,12 @@ use crate::error::{Result, TrainError};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use crate::teacher_env::TeacherEnv;
 use ahc_env::VecEnv;
 use ahc_exchange::{Exchange, ThreadGroup, gather_named, share_from_root};
 use ahc_nn::{Critics, MoeActor};
 use ahc_rl::env::VecEnvironment;
 use ahc_rl::ppo::{Ppo, PpoConfig};
-use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
 
 use crate::amp::{Amp, AmpEnv};

@@ -3,6 +3,7 @@
 //! - [`amp`]: the AMP discriminator in the loop and the env wrapper that adds the style reward.
 //! - [`teacher_ac`]: the stage-1 teacher (history encoder, actor, one critic per reward group) as
 //!   a PPO `ActorCritic`.
+//! - [`teacher_env`]: the G1 tasks as an `ahc_rl` `VecEnvironment` for privileged teachers.
 //! - [`teacher_policy`]: a trained teacher loaded for inference.
 //! - [`teacher_run`]: `ahc train`: presets, overrides, the run directory, metrics, checkpoints,
 //!   resume.
@@ -38,6 +39,7 @@ pub mod shared_ac;
 pub mod student;
 pub mod task_env;
 pub mod teacher_ac;
+pub mod teacher_env;
 pub mod teacher_policy;
 pub mod teacher_run;
 pub mod tensors;

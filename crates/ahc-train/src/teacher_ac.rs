@@ -1,7 +1,7 @@
 //! The stage-1 teacher as a PPO [`ActorCritic`]: `TeacherActor` (history encoder + actor, learnable
 //! std) and one critic per reward group, trained with Adam on the autodiff `flex` device.
 //!
-//! # Inputs (from `ahc_rl::teacher_env::TeacherEnv`)
+//! # Inputs (from `crate::teacher_env::TeacherEnv`)
 //! - actor obs `[N, H*69 + 69 + 51]`: history, proprioception, privileged, each normalized by a
 //!   running normalizer (updated while collecting), the randomized privileged values' std
 //!   floored at their ranges' (`TeacherAc::floor_privileged`);

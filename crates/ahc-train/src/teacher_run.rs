@@ -11,12 +11,12 @@ use crate::error::{Result, TrainError};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use crate::teacher_env::TeacherEnv;
 use ahc_env::vec_env::CurriculumState;
 use ahc_env::{EnvConfig, TaskKind, VecEnv};
 use ahc_nn::NetConfig;
 use ahc_rl::env::VecEnvironment;
 use ahc_rl::ppo::{Ppo, PpoConfig};
-use ahc_rl::teacher_env::TeacherEnv;
 use ahc_run::checkpoints::Checkpoints;
 use serde::{Deserialize, Serialize};
 

@@ -10,7 +10,7 @@
 use std::path::PathBuf;
 
 use ahc_env::VecEnv;
-use ahc_rl::teacher_env::write_actor_rows;
+use ahc_train::teacher_env::write_actor_rows;
 use ahc_train::teacher_policy::TeacherPolicy;
 
 /// How many of `n` envs of the shipped run `name` stay up for 20 s.

@@ -53,7 +53,13 @@ impl TeacherEval {
 
 impl EvalPolicy for TeacherEval {
     fn act(&mut self, x: &PolicyInput) -> Result<Vec<f32>, String> {
-        ahc_rl::teacher_env::write_actor_rows(x.history, x.obs, x.privileged, x.n, &mut self.row);
+        ahc_train::teacher_env::write_actor_rows(
+            x.history,
+            x.obs,
+            x.privileged,
+            x.n,
+            &mut self.row,
+        );
         // In the evaluation env's action units (a teacher may use another action scale).
         // EvalPolicy's errors are text.
         self.teacher

@@ -8,7 +8,7 @@
 
 use ahc_env::VecEnv;
 
-use crate::env::VecEnvironment;
+use ahc_rl::env::VecEnvironment;
 
 /// A `VecEnv` seen by a privileged teacher.
 pub struct TeacherEnv {
@@ -126,9 +126,9 @@ impl VecEnvironment for TeacherEnv {
     fn truncated(&self) -> &[bool] {
         &self.env.truncated
     }
-    fn mirror(&self) -> Option<crate::mirror::Mirror> {
+    fn mirror(&self) -> Option<ahc_rl::mirror::Mirror> {
         use ahc_env::mirror::{action_mirror, rows_mirror};
-        Some(crate::mirror::Mirror {
+        Some(ahc_rl::mirror::Mirror {
             actor_obs: rows_mirror(self.env.history_len() + 1, true),
             critic_obs: rows_mirror(1, true),
             actions: action_mirror(),
@@ -178,7 +178,7 @@ mod tests {
         let m = t.mirror().unwrap();
         m.validate(t.actor_obs_dim(), t.critic_obs_dim(), t.action_dim())
             .unwrap();
-        let image = |map: &crate::mirror::Entries, row: &[f32]| -> Vec<f32> {
+        let image = |map: &ahc_rl::mirror::Entries, row: &[f32]| -> Vec<f32> {
             map.iter().map(|&(j, s)| s * row[j]).collect()
         };
         let gap = |x: &[f32], y: &[f32]| {
