@@ -17,10 +17,11 @@ build: setup
 demo: build
 	target/release/ahc demo --force --out $(OUT)
 
-## The test suite (real simulator, no mocks): the set-up scripts' fresh-machine path, then the
-## workspace's tests.
+## The test suite (real simulator, no mocks): the set-up scripts' fresh-machine path, the robot
+## runtime's dependency graph (no MuJoCo, burn or MPI), then the workspace's tests.
 test: setup
 	scripts/tests/setup-paths.sh
+	CARGO=$(CARGO) scripts/tests/lean-runtime.sh
 	$(CARGO) test --workspace --release
 
 ## Benchmarks: the batched simulator against the bare mj_step floor.

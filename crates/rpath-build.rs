@@ -1,7 +1,7 @@
 //! Build script shared by every crate with binaries or tests that link MuJoCo (named by `build =`
 //! in their Cargo.toml; cargo passes link args only to the package's own targets). Lets binaries, tests and doctests find libmujoco without LD_LIBRARY_PATH: the folder that
 //! `scripts/setup.sh` fills (and `.cargo/config.toml` names) goes into the rpath.
-fn main() {
+pub fn main() {
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
     match std::env::var("MUJOCO_DYNAMIC_LINK_DIR") {
         Ok(dir) => {

@@ -60,6 +60,7 @@ pub enum DeployError {
         reason: String,
     },
     /// The evaluation protocol failed.
+    #[cfg(feature = "sim")]
     #[error(transparent)]
     Eval(#[from] ahc_eval::EvalError),
     /// The robot config derived from the bundle is invalid.

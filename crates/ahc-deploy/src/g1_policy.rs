@@ -13,7 +13,7 @@
 
 use ahc_g1::motors::{MOTORS, NUM_MOTORS};
 use ahc_g1::{G1Config, Policy, RobotObservation};
-use ahc_sim::JOINTS;
+use ahc_robot::JOINTS;
 
 use crate::runtime::{PolicyRuntime, RawState};
 use crate::sidecar::Sidecar;

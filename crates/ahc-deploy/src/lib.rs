@@ -28,22 +28,30 @@
 
 pub mod bundle;
 pub mod error;
+#[cfg(feature = "sim")]
 pub mod eval_policy;
 pub mod g1_policy;
+#[cfg(feature = "sim")]
 pub mod gap;
 pub mod runtime;
 pub mod sidecar;
+#[cfg(feature = "sim")]
 pub mod sim2sim;
 pub mod workflow;
 
 pub use bundle::{Bundle, DEPLOY_JSON, POLICY_JSON, POLICY_ONNX, write_bundle};
 pub use error::{DeployError, Result};
+#[cfg(feature = "sim")]
 pub use eval_policy::SpecPolicy;
 pub use g1_policy::{
     CommandSource, FixedCommand, G1Policy, g1_config_from_sidecar, raw_state_from_observation,
 };
+#[cfg(feature = "sim")]
 pub use gap::gap_markdown;
 pub use runtime::{PolicyRuntime, RawState, write_input_row};
 pub use sidecar::{HeldJoint, PolicyJoint, SIDECAR_FORMAT, Sidecar};
+#[cfg(feature = "sim")]
 pub use sim2sim::{Sim2SimConfig, Sim2SimReport, sim2sim, sim2sim_eval_configs};
-pub use workflow::{ROBOT_DOMAIN, export_bundle, run_robot, run_sim2sim};
+pub use workflow::{ROBOT_DOMAIN, RobotArgs, run_robot, run_robot_with_keys};
+#[cfg(feature = "sim")]
+pub use workflow::{export_bundle, run_sim2sim};

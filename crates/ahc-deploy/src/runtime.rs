@@ -18,12 +18,12 @@
 //! step: every buffer is sized at construction. Targets are not clipped here (the simulator
 //! does not clip them either; the G1 bridge clamps them to the joint limits and torque band).
 
-use ahc_env::history::History;
-use ahc_env::obs::{ObsNoise, ObsScales, PROPRIO_DIM, write_proprio};
 use ahc_onnx::{PolicySpec, Scratch};
-use ahc_sim::math::quat_rotate_inverse;
-use ahc_sim::pd::{PostureScale, decode_action};
-use ahc_sim::{NUM_JOINTS, RobotState};
+use ahc_robot::history::History;
+use ahc_robot::math::quat_rotate_inverse;
+use ahc_robot::pd::{PostureScale, decode_action};
+use ahc_robot::proprio::{ObsNoise, ObsScales, PROPRIO_DIM, write_proprio};
+use ahc_robot::{NUM_JOINTS, RobotState};
 
 use crate::bundle::Bundle;
 use crate::error::{DeployError, Result};

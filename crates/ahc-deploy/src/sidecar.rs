@@ -12,11 +12,13 @@
 
 use std::path::Path;
 
+#[cfg(feature = "sim")]
 use ahc_env::EnvConfig;
-use ahc_env::obs::{ObsNoise, ObsScales, PROPRIO_DIM};
+#[cfg(feature = "sim")]
 use ahc_g1::G1Config;
 use ahc_g1::motors::{MOTORS, held_motors};
-use ahc_sim::{JOINTS, NUM_JOINTS, SimConfig};
+use ahc_robot::proprio::{ObsNoise, ObsScales, PROPRIO_DIM};
+use ahc_robot::{JOINTS, NUM_JOINTS, SimConfig};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{DeployError, Result};
@@ -94,6 +96,7 @@ pub struct Sidecar {
 impl Sidecar {
     /// The sidecar of a policy trained in envs configured by `env`; the held joints get
     /// `ahc_g1::G1Config::default()`'s pose and gains.
+    #[cfg(feature = "sim")]
     pub fn from_env(env: &EnvConfig) -> Self {
         let sim = &env.sim;
         let default_q = sim.default_q();

@@ -36,3 +36,31 @@ fn run_robot_checks_command_bundle_and_interface() {
     assert!(e.contains("not a bundle folder"), "{e}");
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+/// The robot's binary (`ahc-deploy`, built lean with `--no-default-features`; here with the
+/// workspace's features) describes its arguments, and refuses a missing bundle by name before
+/// it opens any network interface.
+#[test]
+fn the_robot_binary_prints_its_help_and_names_a_missing_bundle() {
+    let exe = env!("CARGO_BIN_EXE_ahc-deploy");
+    let help = std::process::Command::new(exe)
+        .arg("--help")
+        .output()
+        .unwrap();
+    assert!(help.status.success());
+    let text = String::from_utf8_lossy(&help.stdout);
+    for arg in ["--bundle", "--iface", "--vx", "--vy", "--wz"] {
+        assert!(text.contains(arg), "{arg} missing from:\n{text}");
+    }
+    let missing = std::env::temp_dir().join("ahc-deploy-no-such-bundle");
+    let run = std::process::Command::new(exe)
+        .arg("--bundle")
+        .arg(&missing)
+        .args(["--iface", "lo"])
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(err.contains("ahc-deploy-no-such-bundle"), "{err}");
+}

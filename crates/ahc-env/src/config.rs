@@ -638,7 +638,7 @@ impl EnvConfig {
 
     /// Checks every part; errors name the field.
     pub fn validate(&self) -> Result<(), EnvError> {
-        self.sim.validate()?;
+        self.sim.validate().map_err(ahc_sim::SimError::from)?;
         if self.scene == SceneKind::Grid {
             self.terrain.validate()?;
         }

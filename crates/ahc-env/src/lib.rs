@@ -6,8 +6,8 @@
 //! - [`config`]: [`EnvConfig`] with the walk and recover presets.
 //! - [`eval_scene`]: [`EvalSceneConfig`], the paper's evaluation patches as a scene (one
 //!   episode per env, forward speed command fixed per episode).
-//! - [`obs`]: the 69-dim proprioception and the privileged observation; [`history`]: the
-//!   10-step history; [`mirror`]: their left-right mirror image and the action's.
+//! - [`obs`]: the privileged observation, and the 69-dim proprioception re-exported from
+//!   `ahc_robot` (as [`history`], the 10-step history); [`mirror`]: their left-right mirror image and the action's.
 //! - [`command`]: velocity commands; [`randomization`]: the paper's 12 randomization terms;
 //!   [`level_curriculum`]: the success-driven level both the randomization curriculum and the
 //!   clip starts' phase curriculum move.
@@ -20,7 +20,8 @@ pub mod config;
 pub mod context;
 pub mod error;
 pub mod eval_scene;
-pub mod history;
+/// The proprioception history, defined with the proprioception in `ahc_robot`.
+pub use ahc_robot::history;
 pub mod level_curriculum;
 pub mod mirror;
 pub mod obs;

@@ -24,3 +24,14 @@ pub enum SimError {
     #[error("invalid argument: {0}")]
     Argument(String),
 }
+
+/// A bad setting found by `SimConfig::validate` (ahc-robot), as this crate reports it.
+impl From<ahc_robot::ConfigError> for SimError {
+    fn from(e: ahc_robot::ConfigError) -> Self {
+        Self::Config {
+            field: e.field,
+            value: e.value,
+            reason: e.reason,
+        }
+    }
+}

@@ -13,20 +13,18 @@
 //! - [`rng`]: named, seeded random streams.
 
 pub mod batch;
-pub mod config;
 pub mod divergence;
 pub mod error;
 pub mod layout;
 pub mod logging;
-pub mod math;
 pub mod model;
 pub mod paths;
-pub mod pd;
 pub mod physics;
 pub mod rng;
-pub mod robot;
 pub mod robot_sim;
-pub mod state;
+
+/// The MuJoCo-free parts, under their old paths (`ahc_sim::pd`, ...): see `ahc_robot`.
+pub use ahc_robot::{config, math, pd, robot, state};
 
 pub use batch::BatchSim;
 pub use config::{ActionMode, Collisions, SimConfig};

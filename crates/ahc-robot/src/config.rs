@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::SimError;
+use crate::error::ConfigError;
 use crate::robot::{self, GainGroup, NUM_JOINTS};
 
 /// Which geoms collide (mjlab's three set-ups). Recovery needs [`Collisions::Full`]: a fallen body
@@ -343,9 +343,9 @@ impl SimConfig {
     }
 
     /// Checks every field; the error names the field and the bad value.
-    pub fn validate(&self) -> Result<(), SimError> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         let bad = |field: &str, value: String, why: &str| {
-            Err(SimError::Config {
+            Err(ConfigError {
                 field: field.to_string(),
                 value,
                 reason: why.to_string(),
