@@ -89,9 +89,7 @@ impl RawState {
 
 /// Writes the policy's input row: `history [h * 69]` (oldest first) then `obs [69]`.
 pub fn write_input_row(history: &[f32], obs: &[f32], row: &mut [f32]) {
-    let h = history.len();
-    row[..h].copy_from_slice(history);
-    row[h..h + obs.len()].copy_from_slice(obs);
+    ahc_robot::rows::write_rows_into(&[history, obs], 1, row);
 }
 
 /// Runs a bundle's policy on raw robot states, step by step.

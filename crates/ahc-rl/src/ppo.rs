@@ -11,7 +11,7 @@ use crate::advantage;
 use crate::env::VecEnvironment;
 use crate::gae::gae;
 use crate::mirror::Mirror;
-use crate::storage::{RolloutStorage, Transition};
+use crate::storage::{RolloutStorage, Transition, gather_rows};
 
 /// The paper's PPO settings (appendix B) and rsl_rl's defaults where the paper is silent.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
@@ -492,11 +492,7 @@ impl Ppo {
 
     fn minibatch(&self, ids: &[usize], adv: &[f32], returns: &[f32]) -> Minibatch {
         let s = &self.storage;
-        let rows = |d: &[f32], w: usize| {
-            ids.iter()
-                .flat_map(|&i| d[i * w..(i + 1) * w].iter().copied())
-                .collect::<Vec<f32>>()
-        };
+        let rows = |d: &[f32], w: usize| gather_rows(d, w, ids);
         Minibatch {
             actor_obs: rows(&s.obs, s.obs_dim),
             critic_obs: rows(&s.critic_obs, s.critic_dim),

@@ -118,6 +118,16 @@ impl RolloutStorage {
     }
 }
 
+/// Rows `idx` of `x` (`[_, width]`, row-major), in that order: `[idx.len(), width]` (a
+/// minibatch's samples, or the states one teacher labels).
+pub fn gather_rows(x: &[f32], width: usize, idx: &[usize]) -> Vec<f32> {
+    let mut out = Vec::with_capacity(idx.len() * width);
+    for &i in idx {
+        out.extend_from_slice(&x[i * width..(i + 1) * width]);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

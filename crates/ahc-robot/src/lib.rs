@@ -10,6 +10,7 @@
 //!   scale of `sim.upright_action_scale`.
 //! - [`proprio`]: the 69-value proprioceptive observation.
 //! - [`history`]: the proprioception history the policies read.
+//! - [`rows`]: the policies' input rows (teacher actor and critics, student), one layout.
 //!
 //! `ahc-sim` re-exports the first five and `ahc-env` the last two under their old paths
 //! (`ahc_sim::pd`, `ahc_env::obs`, ...).
@@ -21,6 +22,7 @@ pub mod math;
 pub mod pd;
 pub mod proprio;
 pub mod robot;
+pub mod rows;
 pub mod state;
 
 pub use config::{ActionMode, Collisions, SimConfig};

@@ -23,6 +23,7 @@ use crate::teacher_env::TeacherEnv;
 use ahc_env::VecEnv;
 use ahc_env::vec_env::EnvSnapshot;
 use ahc_rl::env::VecEnvironment;
+use ahc_rl::storage::gather_rows;
 use ahc_run::checkpoints::Checkpoints;
 use burn::module::Module;
 use burn::optim::GradientsParams;
@@ -63,14 +64,6 @@ pub fn select_teacher(heights: &[f32], threshold: f32) -> Vec<u8> {
         .iter()
         .map(|&h| if h > threshold { 0 } else { 1 })
         .collect()
-}
-
-fn gather_rows(x: &[f32], width: usize, idx: &[usize]) -> Vec<f32> {
-    let mut out = Vec::with_capacity(idx.len() * width);
-    for &i in idx {
-        out.extend_from_slice(&x[i * width..(i + 1) * width]);
-    }
-    out
 }
 
 /// What a distillation's checkpoint keeps to resume exactly: the two pools and, per pool and

@@ -14,12 +14,8 @@ use crate::tensors::{t2, vals};
 
 /// The student's input rows from an env's history and proprioception: `[N, H*D + D]`.
 pub fn student_rows(history: &[f32], obs: &[f32], n: usize) -> Vec<f32> {
-    let (hd, d) = (history.len() / n.max(1), obs.len() / n.max(1));
-    let mut rows = Vec::with_capacity(n * (hd + d));
-    for i in 0..n {
-        rows.extend_from_slice(&history[i * hd..(i + 1) * hd]);
-        rows.extend_from_slice(&obs[i * d..(i + 1) * d]);
-    }
+    let mut rows = Vec::new();
+    ahc_robot::rows::write_rows(&[history, obs], n, &mut rows);
     rows
 }
 

@@ -9,6 +9,7 @@
 use ahc_env::VecEnv;
 
 use ahc_rl::env::VecEnvironment;
+use ahc_robot::rows::write_rows;
 
 /// A `VecEnv` seen by a privileged teacher.
 pub struct TeacherEnv {
@@ -51,12 +52,8 @@ impl TeacherEnv {
             n,
             &mut self.actor_obs,
         );
-        let (d, p) = (self.env.obs_dim(), self.env.privileged_dim());
-        for i in 0..n {
-            let crow = &mut self.critic_obs[i * (d + p)..(i + 1) * (d + p)];
-            crow[..d].copy_from_slice(&self.env.obs[i * d..(i + 1) * d]);
-            crow[d..].copy_from_slice(&self.env.privileged[i * p..(i + 1) * p]);
-        }
+        let (obs, privileged) = (&self.env.obs, &self.env.privileged);
+        write_rows(&[obs, privileged], n, &mut self.critic_obs);
     }
 }
 
@@ -70,16 +67,7 @@ pub fn write_actor_rows(
     n: usize,
     out: &mut Vec<f32>,
 ) {
-    let k = n.max(1);
-    let (hd, d, p) = (history.len() / k, obs.len() / k, privileged.len() / k);
-    let a = hd + d + p;
-    out.resize(n * a, 0.0);
-    for i in 0..n {
-        let row = &mut out[i * a..(i + 1) * a];
-        row[..hd].copy_from_slice(&history[i * hd..(i + 1) * hd]);
-        row[hd..hd + d].copy_from_slice(&obs[i * d..(i + 1) * d]);
-        row[hd + d..].copy_from_slice(&privileged[i * p..(i + 1) * p]);
-    }
+    write_rows(&[history, obs, privileged], n, out);
 }
 
 impl VecEnvironment for TeacherEnv {
