@@ -6,7 +6,7 @@
 //! `ahc_robot::proprio` and re-exported here, so training and deployment share one definition.
 
 pub use ahc_robot::proprio::{
-    ObsNoise, ObsScales, PROPRIO_DIM, PROPRIO_LAYOUT, last_action_slots, write_proprio,
+    ObsNoise, ObsScales, PROPRIO_DIM, PROPRIO_LAYOUT, last_action_slots, slice_start, write_proprio,
 };
 use ahc_sim::{NUM_JOINTS, RobotState};
 
@@ -24,6 +24,16 @@ pub const PRIVILEGED_LAYOUT: [(&str, usize); 8] = [
     ("base_height", 1),
     ("foot_contact", 2),
 ];
+
+/// The privileged slices by their start ([`PRIVILEGED_LAYOUT`], at compile time).
+const FRICTION: usize = slice_start(&PRIVILEGED_LAYOUT, "friction");
+const KP_SCALE: usize = slice_start(&PRIVILEGED_LAYOUT, "kp_scale");
+const KD_SCALE: usize = slice_start(&PRIVILEGED_LAYOUT, "kd_scale");
+const PAYLOAD: usize = slice_start(&PRIVILEGED_LAYOUT, "payload");
+const COM_SHIFT: usize = slice_start(&PRIVILEGED_LAYOUT, "com_shift");
+const BASE_LIN_VEL: usize = slice_start(&PRIVILEGED_LAYOUT, "base_lin_vel");
+const BASE_HEIGHT: usize = slice_start(&PRIVILEGED_LAYOUT, "base_height");
+const FOOT_CONTACT: usize = slice_start(&PRIVILEGED_LAYOUT, "foot_contact");
 
 /// The least std [in the slice's unit] a teacher's normalizer divides each privileged value by:
 /// for the randomized parameters (friction, Kp and Kd scales, payload, CoM shift) the std of a
@@ -74,19 +84,19 @@ pub fn write_privileged(
     out: &mut [f32],
 ) {
     debug_assert_eq!(out.len(), PRIVILEGED_DIM);
-    out[0] = info.friction as f32;
+    out[FRICTION] = info.friction as f32;
     for i in 0..NUM_JOINTS {
-        out[1 + i] = info.kp_scale[i] as f32;
-        out[21 + i] = info.kd_scale[i] as f32;
+        out[KP_SCALE + i] = info.kp_scale[i] as f32;
+        out[KD_SCALE + i] = info.kd_scale[i] as f32;
     }
-    out[41] = info.payload as f32;
+    out[PAYLOAD] = info.payload as f32;
     for k in 0..3 {
-        out[42 + k] = info.com_shift[k] as f32;
-        out[45 + k] = (s.base_lin_vel[k] * scales.lin_vel) as f32;
+        out[COM_SHIFT + k] = info.com_shift[k] as f32;
+        out[BASE_LIN_VEL + k] = (s.base_lin_vel[k] * scales.lin_vel) as f32;
     }
-    out[48] = base_height as f32;
-    out[49] = f32::from(u8::from(contact[0]));
-    out[50] = f32::from(u8::from(contact[1]));
+    out[BASE_HEIGHT] = base_height as f32;
+    out[FOOT_CONTACT] = f32::from(u8::from(contact[0]));
+    out[FOOT_CONTACT + 1] = f32::from(u8::from(contact[1]));
 }
 
 #[cfg(test)]
@@ -105,6 +115,15 @@ mod tests {
         assert!(
             f[45..].iter().all(|v| *v == 0.0),
             "no floor past the CoM shift"
+        );
+    }
+
+    #[test]
+    fn privileged_slices_start_where_the_table_says() {
+        assert_eq!([FRICTION, KP_SCALE, KD_SCALE, PAYLOAD], [0, 1, 21, 41]);
+        assert_eq!(
+            [COM_SHIFT, BASE_LIN_VEL, BASE_HEIGHT, FOOT_CONTACT],
+            [42, 45, 48, 49]
         );
     }
 

@@ -28,12 +28,49 @@ pub const PROPRIO_LAYOUT: [(&str, usize); 6] = [
     ("joint_vel", 20),
     ("last_action", 20),
 ];
+/// Where the slice `name` of `layout` starts: the sum of the lengths before it. Evaluated at
+/// compile time for the writers' offsets, so the layout table is the one source of them (a
+/// name missing from the table fails the build).
+pub const fn slice_start(layout: &[(&str, usize)], name: &str) -> usize {
+    const fn same(a: &str, b: &str) -> bool {
+        let (a, b) = (a.as_bytes(), b.as_bytes());
+        if a.len() != b.len() {
+            return false;
+        }
+        let mut i = 0;
+        while i < a.len() {
+            if a[i] != b[i] {
+                return false;
+            }
+            i += 1;
+        }
+        true
+    }
+    let (mut at, mut i) = (0, 0);
+    while i < layout.len() {
+        if same(layout[i].0, name) {
+            return at;
+        }
+        at += layout[i].1;
+        i += 1;
+    }
+    panic!("no slice of that name in the layout")
+}
+
+/// The proprioception's slices by their start ([`PROPRIO_LAYOUT`]).
+const ANG_VEL: usize = slice_start(&PROPRIO_LAYOUT, "base_ang_vel");
+const GRAVITY: usize = slice_start(&PROPRIO_LAYOUT, "gravity");
+const COMMAND: usize = slice_start(&PROPRIO_LAYOUT, "command");
+const JOINT_POS: usize = slice_start(&PROPRIO_LAYOUT, "joint_pos");
+const JOINT_VEL: usize = slice_start(&PROPRIO_LAYOUT, "joint_vel");
+const LAST_ACTION: usize = slice_start(&PROPRIO_LAYOUT, "last_action");
+
 /// Indices of the last action (`PROPRIO_LAYOUT`'s `last_action`) in a row that starts with
 /// `blocks` proprioceptive observations (a teacher's actor row: the history and the current
 /// observation, `history_len + 1`; a critic row: 1), whatever follows them.
 pub fn last_action_slots(blocks: usize) -> impl Iterator<Item = usize> {
-    let at = PROPRIO_DIM - NUM_JOINTS;
-    (0..blocks).flat_map(move |b| b * PROPRIO_DIM + at..(b + 1) * PROPRIO_DIM)
+    (0..blocks)
+        .flat_map(|b| b * PROPRIO_DIM + LAST_ACTION..b * PROPRIO_DIM + LAST_ACTION + NUM_JOINTS)
 }
 
 /// Observation scales (legged_gym's defaults).
@@ -119,23 +156,31 @@ pub fn write_proprio(
         }
     };
     for k in 0..3 {
-        out[k] = ((s.base_ang_vel[k] + n(k, noise.ang_vel)) * scales.ang_vel) as f32;
-        out[3 + k] = (s.gravity[k] + n(3 + k, noise.gravity)) as f32;
+        let (a, g) = (ANG_VEL + k, GRAVITY + k);
+        out[a] = ((s.base_ang_vel[k] + n(a, noise.ang_vel)) * scales.ang_vel) as f32;
+        out[g] = (s.gravity[k] + n(g, noise.gravity)) as f32;
     }
-    out[6] = (command[0] * scales.command_lin) as f32;
-    out[7] = (command[1] * scales.command_lin) as f32;
-    out[8] = (command[2] * scales.command_yaw) as f32;
+    out[COMMAND] = (command[0] * scales.command_lin) as f32;
+    out[COMMAND + 1] = (command[1] * scales.command_lin) as f32;
+    out[COMMAND + 2] = (command[2] * scales.command_yaw) as f32;
     for i in 0..NUM_JOINTS {
-        out[9 + i] =
-            ((s.q[i] - default_q[i] + n(9 + i, noise.joint_pos)) * scales.joint_pos) as f32;
-        out[29 + i] = ((s.qd[i] + n(29 + i, noise.joint_vel)) * scales.joint_vel) as f32;
-        out[49 + i] = last_action[i] as f32;
+        let (p, v) = (JOINT_POS + i, JOINT_VEL + i);
+        out[p] = ((s.q[i] - default_q[i] + n(p, noise.joint_pos)) * scales.joint_pos) as f32;
+        out[v] = ((s.qd[i] + n(v, noise.joint_vel)) * scales.joint_vel) as f32;
+        out[LAST_ACTION + i] = last_action[i] as f32;
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn slices_start_where_the_table_says() {
+        assert_eq!([ANG_VEL, GRAVITY, COMMAND], [0, 3, 6]);
+        assert_eq!([JOINT_POS, JOINT_VEL, LAST_ACTION], [9, 29, 49]);
+        assert_eq!(slice_start(&[("a", 2), ("bb", 5), ("b", 1)], "b"), 7);
+    }
 
     #[test]
     fn the_layout_adds_up_to_the_papers_69() {
