@@ -12,18 +12,24 @@
 //! block is `[n, w_b]` row-major; the rows are `[n, sum of w_b]`.
 
 /// Writes the rows of `n` envs from `blocks` (each `[n, w_b]`) into `out`, `[n, sum w_b]`.
-/// Panics if a block's length is not a multiple of `n` or `out` has another length.
+/// Allocates nothing (it runs every policy step). Panics if a block's length is not a
+/// multiple of `n` or `out` has another length.
 pub fn write_rows_into(blocks: &[&[f32]], n: usize, out: &mut [f32]) {
-    let k = n.max(1);
-    let widths: Vec<usize> = blocks.iter().map(|b| b.len() / k).collect();
-    for (b, w) in blocks.iter().zip(&widths) {
-        assert_eq!(b.len(), w * n, "a block of {} values for {n} rows", b.len());
+    let width = |b: &[f32]| b.len() / n.max(1);
+    for b in blocks {
+        assert_eq!(
+            b.len(),
+            width(b) * n,
+            "a block of {} values for {n} rows",
+            b.len()
+        );
     }
-    let row_w: usize = widths.iter().sum();
+    let row_w = row_width(blocks, n);
     assert_eq!(out.len(), n * row_w, "rows [{n}, {row_w}]");
     for (i, row) in out.chunks_exact_mut(row_w.max(1)).enumerate().take(n) {
         let mut at = 0;
-        for (b, &w) in blocks.iter().zip(&widths) {
+        for b in blocks {
+            let w = width(b);
             row[at..at + w].copy_from_slice(&b[i * w..(i + 1) * w]);
             at += w;
         }
@@ -32,10 +38,13 @@ pub fn write_rows_into(blocks: &[&[f32]], n: usize, out: &mut [f32]) {
 
 /// [`write_rows_into`] a vector resized to fit (no allocation once it has the capacity).
 pub fn write_rows(blocks: &[&[f32]], n: usize, out: &mut Vec<f32>) {
-    let k = n.max(1);
-    let row_w: usize = blocks.iter().map(|b| b.len() / k).sum();
-    out.resize(n * row_w, 0.0);
+    out.resize(n * row_width(blocks, n), 0.0);
     write_rows_into(blocks, n, out);
+}
+
+/// The width of a row of `blocks` for `n` envs: the sum of the blocks' widths.
+fn row_width(blocks: &[&[f32]], n: usize) -> usize {
+    blocks.iter().map(|b| b.len() / n.max(1)).sum()
 }
 
 #[cfg(test)]

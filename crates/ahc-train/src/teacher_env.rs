@@ -31,7 +31,6 @@ impl TeacherEnv {
         s
     }
 
-    /// Length of the history part of the actor observation.
     /// Puts back a saved env state ([`VecEnv::snapshot`]) and gathers its observations.
     pub fn restore(&mut self, s: ahc_env::vec_env::EnvSnapshot) -> Result<(), String> {
         self.env.restore(s).map_err(|e| e.to_string())?;
@@ -39,6 +38,7 @@ impl TeacherEnv {
         Ok(())
     }
 
+    /// Length of the history part of the actor observation.
     pub fn history_dim(&self) -> usize {
         self.env.history_len() * self.env.obs_dim()
     }
